@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages that oba needs to build, test and benchmark.
+# Idempotent and non-interactive: packages already present are left alone.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev          # linear algebra
+  libqhull-dev           # convex hulls (libqhull_r)
+  coinor-libclp-dev      # reference QP backend
+  libsuitesparse-dev     # sparse Cholesky for the oba QP backend
+  nlohmann-json3-dev     # scene files
+  libcli11-dev           # the oba command line
+  libtinygltf-dev        # glTF 2.0 output
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+else
+  echo "setup: all Debian packages present"
+fi
+
+# Node.js with npm runs the glTF validator of the output tests. The machine image
+# ships Node.js with its own npm; Debian's nodejs package (which also carries npm's
+# dependencies) is the fallback on a machine without it.
+if ! command -v npm >/dev/null 2>&1; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq nodejs npm >/dev/null
+fi
+
+# The validator itself comes from npm, pinned by the lockfile.
+here=$(cd "$(dirname "$0")/.." && pwd)
+if [ -f "$here/tools/gltf-validate/package-lock.json" ] && [ ! -d "$here/tools/gltf-validate/node_modules" ]; then
+  echo "setup: installing the glTF validator (npm ci)"
+  (cd "$here/tools/gltf-validate" && npm ci --silent --no-audit --no-fund)
+fi
