@@ -1,0 +1,1 @@
+# The oba executable (added once its commands land).

@@ -1,0 +1,93 @@
+// The interface every QP backend implements, with its settings and result.
+//
+// Status and errors are kept apart (as OSQP does): a solve that ends at an
+// iteration limit, or finds the problem infeasible, returns a Result with that
+// Status for the caller to act on (the position update rolls back on
+// PrimalInfeasible, paper Table 1); a malformed Problem throws
+// std::invalid_argument before any work is done.
+#pragma once
+
+#include "oba/qp/problem.h"
+
+#include <memory>
+#include <string_view>
+
+namespace oba::qp {
+
+enum class Status {
+  Optimal,           ///< the tolerances of Settings are met
+  PrimalInfeasible,  ///< no x satisfies the constraints (a Farkas certificate was found)
+  DualInfeasible,    ///< the objective is unbounded below on the feasible set
+  IterationLimit,    ///< Settings::max_iterations or time_limit reached first
+  NumericalFailure,  ///< the linear algebra broke down; the result is not trustworthy
+};
+
+std::string_view to_string(Status status);
+
+struct Settings {
+  /// Relative primal residual: ‖constraint violation‖∞ / max(1, ‖Ax‖∞, ‖x‖∞, ‖finite bounds‖∞).
+  double eps_primal = 1e-9;
+  /// Relative dual residual: ‖Px + q − Aᵀy − z‖∞ / max(1, ‖Px‖∞, ‖q‖∞, ‖Aᵀy‖∞, ‖z‖∞).
+  double eps_dual = 1e-9;
+  /// Relative duality gap |primal − dual objective| / max(1, |primal|, |dual|).
+  double eps_gap = 1e-9;
+  /// Tolerance of the infeasibility certificates (relative to their own size).
+  double eps_infeasible = 1e-9;
+  int max_iterations = 200;
+  double time_limit_seconds = 1e30;
+  bool verbose = false;
+};
+
+/// Residuals of a candidate solution (x, y, z), measured on the original,
+/// unscaled problem, so that both backends are judged the same way.
+struct Residuals {
+  double primal = 0.0;  ///< ‖constraint violation of x‖∞ (rows and bounds)
+  double dual = 0.0;    ///< ‖Px + q − Aᵀy − z‖∞
+  double primal_relative = 0.0;
+  double dual_relative = 0.0;
+  double gap_relative = 0.0;
+  double primal_objective = 0.0;
+  double dual_objective = 0.0;
+};
+
+/// Sign convention of the duals, shared by all backends: stationarity reads
+/// Px + q − Aᵀy − z = 0, with y_i ≥ 0 when row i is at its lower bound and
+/// y_i ≤ 0 at its upper bound; likewise z for the variable bounds.
+Residuals compute_residuals(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                            const Eigen::VectorXd& z);
+
+struct Result {
+  Status status = Status::NumericalFailure;
+  Eigen::VectorXd x;  ///< primal solution (n)
+  Eigen::VectorXd y;  ///< row duals (m)
+  Eigen::VectorXd z;  ///< variable-bound duals (n)
+  double objective = 0.0;  ///< ½xᵀPx + qᵀx + r at x
+  Residuals residuals;
+  int iterations = 0;
+  double seconds = 0.0;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string_view name() const = 0;
+
+  /// Solves `problem`; throws std::invalid_argument if it is malformed.
+  virtual Result solve(const Problem& problem) = 0;
+
+  /// Offers a starting point for the next solve (for instance the last
+  /// solution, when the problem changed a little). Backends may ignore it;
+  /// the answer must not depend on it beyond the tolerances.
+  virtual void set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) = 0;
+
+  Settings settings;
+};
+
+enum class Backend { Clp, Oba };
+
+/// "clp" / "oba" -> Backend; throws std::invalid_argument otherwise.
+Backend parse_backend(std::string_view name);
+
+std::unique_ptr<Solver> make_solver(Backend backend, const Settings& settings = {});
+
+}  // namespace oba::qp

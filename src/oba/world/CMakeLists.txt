@@ -1,0 +1,5 @@
+add_library(oba_world STATIC
+  material.cpp
+  animated_path.cpp
+  world.cpp)
+target_link_libraries(oba_world PUBLIC oba_geometry)
