@@ -1,0 +1,43 @@
+// What one frame cost and found: the rows of the statistics CSV, whose
+// columns follow the paper's Table 2 (close pairs, collisions, contacts, QPs,
+// rollbacks) plus the time of each stage and the energies.
+#pragma once
+
+#include <array>
+#include <string_view>
+
+namespace oba {
+
+struct FrameStats {
+  int frame = 0;                // the frame just finished, 1-based
+  double time = 0.0;            // simulated time at its end, s
+  double seconds = 0.0;         // wall-clock time of the whole frame
+  int close_pairs = 0;
+  int critical_vertices = 0;
+  int collisions = 0;           // contacts with v⁻ < 0
+  int contacts = 0;
+  int qps = 0;                  // QPs solved by all stages
+  int rollbacks = 0;
+  int position_iterations = 0;
+  double position_seconds = 0.0;
+  double momentum_seconds = 0.0;
+  double acceleration_seconds = 0.0;
+  double kinetic_energy = 0.0;
+  double potential_energy = 0.0;
+  int warnings = 0;             // recoveries (infeasible positions, non-finite state)
+
+  static constexpr std::array<std::string_view, 16> kColumns = {
+      "frame", "time", "seconds", "close_pairs", "critical_vertices", "collisions", "contacts", "qps",
+      "rollbacks", "position_iterations", "position_seconds", "momentum_seconds", "acceleration_seconds",
+      "kinetic_energy", "potential_energy", "warnings"};
+
+  std::array<double, kColumns.size()> values() const {
+    return {static_cast<double>(frame), time, seconds, static_cast<double>(close_pairs),
+            static_cast<double>(critical_vertices), static_cast<double>(collisions),
+            static_cast<double>(contacts), static_cast<double>(qps), static_cast<double>(rollbacks),
+            static_cast<double>(position_iterations), position_seconds, momentum_seconds,
+            acceleration_seconds, kinetic_energy, potential_energy, static_cast<double>(warnings)};
+  }
+};
+
+}  // namespace oba
