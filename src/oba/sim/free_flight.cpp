@@ -38,8 +38,7 @@ Quat project_on_energy(const Quat& q, const Vec3& l, const Mat3& inv_inertia, do
 }  // namespace
 
 Quat torque_free_orientation(const Quat& q, const Vec3& l, const Mat3& inv_inertia, double dt) {
-  const double spin_bound = l.norm() * inv_inertia.norm() * dt;  // ≥ |ω| Δt
-  if (spin_bound == 0.0) return q;
+  if (l.squaredNorm() == 0.0) return q;
   // An isotropic body (a sphere, a cube) spins at constant ω: exact.
   const double iso = inv_inertia.trace() / 3.0;
   if ((inv_inertia - iso * Mat3::Identity()).norm() <= 1e-14 * iso) {
@@ -47,6 +46,10 @@ Quat torque_free_orientation(const Quat& q, const Vec3& l, const Mat3& inv_inert
   }
   const Vec3 lb = q.conjugate() * l;
   const double energy = 0.5 * lb.dot(inv_inertia * lb);
+  // |ω|² = L_bᵀ I⁻² L_b ≤ λmax(I⁻¹) · 2T all along the motion, since T is
+  // conserved; Gershgorin's row sums bound λmax.
+  const double lambda_max = inv_inertia.cwiseAbs().rowwise().sum().maxCoeff();
+  const double spin_bound = std::sqrt(2.0 * energy * lambda_max) * dt;
   const int steps = std::max(1, static_cast<int>(std::ceil(spin_bound / 0.01)));
   const double h = dt / steps;
   Eigen::Vector4d c = q.coeffs();
