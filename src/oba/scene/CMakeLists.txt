@@ -1,0 +1,8 @@
+add_library(oba_scene STATIC
+  diagnostics.cpp
+  json_document.cpp
+  field_reader.cpp
+  obj_file.cpp
+  shape_reader.cpp
+  scene_loader.cpp)
+target_link_libraries(oba_scene PUBLIC oba_world nlohmann_json::nlohmann_json)

@@ -1,0 +1,39 @@
+// The problems found in one scene file, each located by a JSON pointer
+// (RFC 6901) or, for text that is not JSON at all, by line and column.
+//
+// The loader does not stop at the first problem: a user fixing a scene wants
+// the whole list at once, the way a compiler reports every error of a file.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace oba::scene {
+
+class Diagnostics {
+ public:
+  explicit Diagnostics(std::string file) : file_(std::move(file)) {}
+
+  // `<file>:<pointer>: <reason>`; the root pointer is the empty string, shown as "/".
+  void error(std::string_view pointer, std::string_view reason);
+  // `<file>:<line>:<column>: <reason>` (both 1-based).
+  void error_at(std::size_t line, std::size_t column, std::string_view reason);
+
+  bool empty() const { return lines_.empty(); }
+  std::size_t count() const { return lines_.size(); }
+  // Every problem, one per line, in the order found.
+  std::string message() const;
+
+ private:
+  std::string file_;
+  std::vector<std::string> lines_;
+};
+
+// The pointer of a member or element below `parent`, escaping '~' and '/'
+// in keys as RFC 6901 requires.
+std::string child_pointer(std::string_view parent, std::string_view key);
+std::string child_pointer(std::string_view parent, std::size_t index);
+
+}  // namespace oba::scene

@@ -1,0 +1,497 @@
+#include "oba/scene/scene_loader.h"
+
+#include <climits>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <system_error>
+
+#include "oba/scene/diagnostics.h"
+#include "oba/scene/field_reader.h"
+#include "oba/scene/json_document.h"
+#include "oba/scene/shape_reader.h"
+
+namespace oba {
+namespace {
+
+using scene::check_array;
+using scene::child_pointer;
+using scene::Diagnostics;
+using scene::Json;
+using scene::ObjectReader;
+using scene::Range;
+
+// Names of one kind (materials, shapes, paths, bodies) and where each was
+// defined. An entry that was named but failed to load keeps index -1, so
+// that references to it do not add a second, misleading "no such name".
+class NameTable {
+ public:
+  explicit NameTable(std::string kind) : kind_(std::move(kind)) {}
+
+  void define(const std::optional<std::string>& name, int index, const std::string& pointer, Diagnostics& d) {
+    if (!name) return;
+    if (name->empty()) {
+      d.error(child_pointer(pointer, "name"), "must not be empty");
+      return;
+    }
+    const auto [it, inserted] = entries_.emplace(*name, Entry{index, pointer});
+    if (!inserted) {
+      d.error(child_pointer(pointer, "name"),
+              "duplicate " + kind_ + " name '" + *name + "' (first defined at " + it->second.pointer + ")");
+      it->second.index = -1;
+    }
+  }
+
+  // The index of the entry `reference` names, or nothing (reported unless
+  // the entry exists but was invalid, which is reported where it is defined).
+  std::optional<int> find(const Json& reference, const std::string& pointer, Diagnostics& d) const {
+    const std::optional<std::string> name = scene::read_string(reference, pointer, d);
+    if (!name) return std::nullopt;
+    const auto it = entries_.find(*name);
+    if (it == entries_.end()) {
+      d.error(pointer, "no " + kind_ + " named '" + *name + "' (" + known() + ")");
+      return std::nullopt;
+    }
+    if (it->second.index < 0) return std::nullopt;
+    return it->second.index;
+  }
+
+ private:
+  struct Entry {
+    int index;
+    std::string pointer;
+  };
+
+  std::string known() const {
+    if (entries_.empty()) return "none is defined";
+    std::string list = "defined: ";
+    int shown = 0;
+    for (const auto& [name, entry] : entries_) {
+      if (shown == 8) return list + ", …";
+      list += (shown++ > 0 ? ", " : "") + name;
+    }
+    return list;
+  }
+
+  std::string kind_;
+  std::map<std::string, Entry> entries_;
+};
+
+// SplitMix64: a tiny, portable generator, so that the jitter of generated
+// copies is the same on every machine and standard library.
+double jitter_unit(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed * 0x9e3779b97f4a7c15ull + stream * 0xbf58476d1ce4e5b9ull + 0x94d049bb133111ebull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-52 - 1.0;  // uniform in [-1, 1)
+}
+
+// A path as the scene gives it: poses of the shape's own frame.
+struct ScenePath {
+  std::vector<Keyframe> keys;
+  Interpolation interpolation = Interpolation::kLinear;
+};
+
+// A "bodies" entry: one body, or the template of an array of copies.
+struct BodyEntry {
+  std::string name;
+  BodyKind kind = BodyKind::kDynamic;
+  int shape = -1, material = -1, path = -1;
+  Vec3 color = Vec3(0.8, 0.8, 0.8);
+  Pose pose;  // of the shape's own frame
+  Vec3 velocity = Vec3::Zero(), angular_velocity = Vec3::Zero();
+  std::array<int, 3> count = {1, 1, 1};
+  Vec3 spacing = Vec3::Zero();
+  double jitter_position = 0.0, jitter_radians = 0.0;
+  std::uint64_t seed = 0;
+};
+
+class SceneReader {
+ public:
+  SceneReader(Diagnostics& d, std::filesystem::path base_dir) : d_(d), base_dir_(std::move(base_dir)) {}
+
+  std::optional<World> read(const Json& root, const std::string& default_name) {
+    const ObjectReader r(root, "", d_,
+                         {"name", "description", "gravity", "frame_time", "frames", "solver", "materials", "shapes",
+                          "paths", "bodies", "joints", "events"});
+    if (!r.is_object()) return std::nullopt;
+    world_.name = default_name;
+    if (const Json* name = r.get("name")) world_.name = scene::read_string(*name, r.pointer("name"), d_).value_or("");
+    if (const Json* text = r.get("description")) (void)scene::read_string(*text, r.pointer("description"), d_);
+    read_settings(r);
+    for_each(r, "materials", false, [&](const Json& v, const std::string& p) { read_material(v, p); });
+    for_each(r, "shapes", false, [&](const Json& v, const std::string& p) { read_shape(v, p); });
+    for_each(r, "paths", false, [&](const Json& v, const std::string& p) { read_path(v, p); });
+    if (for_each(r, "bodies", true, [&](const Json& v, const std::string& p) { read_body(v, p); }) == 0 &&
+        r.has("bodies") && r.get("bodies")->is_array()) {
+      d_.error(r.pointer("bodies"), "a scene needs at least one body");
+    }
+    for_each(r, "joints", false, [&](const Json& v, const std::string& p) { read_joint(v, p); });
+    for_each(r, "events", false, [&](const Json& v, const std::string& p) { read_event(v, p); });
+    if (!d_.empty()) return std::nullopt;
+    return std::move(world_);
+  }
+
+ private:
+  // Calls `read` on each element of the array `key`; returns how many.
+  template <typename F>
+  size_t for_each(const ObjectReader& r, std::string_view key, bool required, F read) {
+    const Json* list = r.get(key, required);
+    if (list == nullptr || !check_array(*list, r.pointer(key), d_)) return 0;
+    for (size_t i = 0; i < list->size(); ++i) read((*list)[i], child_pointer(r.pointer(key), i));
+    return list->size();
+  }
+
+  void read_settings(const ObjectReader& r) {
+    SimulationSettings& s = world_.settings;
+    s.gravity = r.vec3_or("gravity", s.gravity, Range::kAny);
+    s.frame_time = r.number_or("frame_time", s.frame_time, Range::kPositive);
+    s.frames = r.int_or("frames", s.frames, 0, INT_MAX);
+    const Json* solver = r.get("solver");
+    if (solver == nullptr) return;
+    SolverSettings& v = s.solver;
+    const ObjectReader o(*solver, r.pointer("solver"), d_,
+                         {"objective", "close_distance", "slab_width", "rotation_bound", "overlap_tolerance",
+                          "contact_tolerance", "improvement_tolerance", "max_position_iterations",
+                          "acceleration_iterations", "hybrid"});
+    if (const std::optional<int> objective = o.choice("objective", {"diameter", "mass"}, false)) {
+      v.objective = *objective == 0 ? PositionObjective::kDiameterWeighted : PositionObjective::kMassWeighted;
+    }
+    v.close_distance = o.number_or("close_distance", v.close_distance, Range::kPositive);
+    v.slab_width = o.number_or("slab_width", v.slab_width, Range::kPositive);
+    v.rotation_bound = o.number_or("rotation_bound", v.rotation_bound, Range::kPositive);
+    if (v.rotation_bound > std::numbers::pi) {
+      d_.error(o.pointer("rotation_bound"), "must be at most π radians, got " + std::to_string(v.rotation_bound));
+    }
+    v.overlap_tolerance = o.number_or("overlap_tolerance", v.overlap_tolerance, Range::kNonNegative);
+    v.contact_tolerance = o.number_or("contact_tolerance", v.contact_tolerance, Range::kPositive);
+    v.improvement_tolerance = o.number_or("improvement_tolerance", v.improvement_tolerance, Range::kPositive);
+    v.max_position_iterations = o.int_or("max_position_iterations", v.max_position_iterations, 1, 1000000);
+    v.acceleration_iterations = o.int_or("acceleration_iterations", v.acceleration_iterations, 1, 1000);
+    if (const Json* hybrid = o.get("hybrid")) {
+      const ObjectReader h(*hybrid, o.pointer("hybrid"), d_, {"c_max", "v_min"});
+      v.hybrid_max_collisions = h.int_or("c_max", v.hybrid_max_collisions, 0, 1000000);
+      v.hybrid_min_velocity = h.number_or("v_min", v.hybrid_min_velocity, Range::kNonNegative);
+    }
+  }
+
+  void read_material(const Json& value, const std::string& pointer) {
+    const ObjectReader r(value, pointer, d_, {"name", "friction", "restitution", "density"});
+    Material m;
+    const std::optional<std::string> name = r.string("name");
+    m.friction = r.number_or("friction", m.friction, Range::kNonNegative);
+    m.restitution = r.number_or("restitution", m.restitution, Range::kUnit);
+    m.density = r.number_or("density", m.density, Range::kPositive);
+    materials_.define(name, static_cast<int>(world_.materials.size()), pointer, d_);
+    m.name = name.value_or("");
+    world_.materials.push_back(std::move(m));
+  }
+
+  void read_shape(const Json& value, const std::string& pointer) {
+    scene::ShapeEntry entry = scene::read_shape(value, pointer, base_dir_, d_);
+    int index = -1;
+    if (entry.shape) {
+      index = static_cast<int>(world_.shapes.size());
+      world_.shapes.push_back(std::move(*entry.shape));
+    }
+    shapes_.define(entry.name, index, pointer, d_);
+  }
+
+  void read_path(const Json& value, const std::string& pointer) {
+    const ObjectReader r(value, pointer, d_, {"name", "interpolation", "keyframes"});
+    const std::optional<std::string> name = r.string("name");
+    ScenePath path;
+    if (const std::optional<int> i = r.choice("interpolation", {"linear", "catmull-rom"}, false)) {
+      path.interpolation = *i == 0 ? Interpolation::kLinear : Interpolation::kCatmullRom;
+    }
+    const size_t before = d_.count();
+    const Json* keys = r.get("keyframes", true);
+    if (keys != nullptr && check_array(*keys, r.pointer("keyframes"), d_)) {
+      if (keys->empty()) d_.error(r.pointer("keyframes"), "a path needs at least one keyframe");
+      for (size_t i = 0; i < keys->size(); ++i) {
+        const ObjectReader k((*keys)[i], child_pointer(r.pointer("keyframes"), i), d_,
+                             {"time", "position", "orientation"});
+        const std::optional<double> time = k.number("time", Range::kAny);
+        const std::optional<Vec3> position = k.vec3("position", Range::kAny);
+        const Quat orientation = k.orientation_or("orientation", Quat::Identity());
+        if (!time || !position) continue;
+        if (!path.keys.empty() && !(*time > path.keys.back().time)) {
+          d_.error(k.pointer("time"), "keyframe times must increase: got " + describe_time(*time) +
+                                          " after " + describe_time(path.keys.back().time));
+        }
+        path.keys.push_back(Keyframe{*time, Pose{*position, orientation}});
+      }
+    }
+    const bool valid = d_.count() == before && !path.keys.empty();
+    paths_.define(name, valid ? static_cast<int>(scene_paths_.size()) : -1, pointer, d_);
+    if (valid) scene_paths_.push_back(std::move(path));
+  }
+
+  static std::string describe_time(double t) { return scene::describe(Json(t)); }
+
+  void read_body(const Json& value, const std::string& pointer) {
+    const ObjectReader r(value, pointer, d_,
+                         {"name", "shape", "material", "kind", "position", "orientation", "velocity",
+                          "angular_velocity", "color", "path", "array"});
+    if (!r.is_object()) return;
+    const size_t before = d_.count();
+    BodyEntry b;
+    const std::optional<std::string> name = r.string("name");
+    if (const std::optional<int> kind = r.choice("kind", {"dynamic", "static", "animated"}, false)) {
+      b.kind = static_cast<BodyKind>(*kind);
+    }
+    const std::optional<int> shape = lookup(r, "shape", shapes_);
+    const std::optional<int> material = lookup(r, "material", materials_);
+    b.color = r.vec3_or("color", b.color, Range::kUnit);
+    b.pose.position = r.vec3_or("position", Vec3::Zero(), Range::kAny);
+    b.pose.orientation = r.orientation_or("orientation", Quat::Identity());
+    b.velocity = r.vec3_or("velocity", Vec3::Zero(), Range::kAny);
+    b.angular_velocity = r.vec3_or("angular_velocity", Vec3::Zero(), Range::kAny);
+
+    // What each kind of body may not have, and why.
+    const auto refuse = [&](std::string_view key, const std::string& why) {
+      if (r.has(key)) d_.error(r.pointer(key), why);
+    };
+    std::optional<int> path;
+    switch (b.kind) {
+      case BodyKind::kDynamic:
+        refuse("path", "only an animated body follows a path (set \"kind\": \"animated\")");
+        break;
+      case BodyKind::kStatic:
+        refuse("velocity", "a static body never moves: it cannot have a velocity");
+        refuse("angular_velocity", "a static body never moves: it cannot have an angular velocity");
+        refuse("path", "only an animated body follows a path (set \"kind\": \"animated\")");
+        break;
+      case BodyKind::kAnimated:
+        for (std::string_view key : {"position", "orientation", "velocity", "angular_velocity"}) {
+          refuse(key, "an animated body takes its pose and velocity from its path");
+        }
+        refuse("array", "an animated body cannot be copied by an array (each follows its own path)");
+        if (!r.has("path")) d_.error(pointer, "an animated body needs a 'path'");
+        path = lookup(r, "path", paths_);
+        break;
+    }
+    if (const Json* array = r.get("array")) read_array(*array, r.pointer("array"), b);
+
+    long long copies = 1;
+    for (int n : b.count) copies *= n;
+    if (name && static_cast<long long>(world_.bodies.size()) + copies > kMaxSceneBodies) {
+      d_.error(r.has("array") ? r.pointer("array") : pointer,
+               "the scene would have more than " + std::to_string(kMaxSceneBodies) + " bodies");
+      return;
+    }
+    if (!name || !shape || !material || d_.count() != before) {
+      for (long long i = 0; i < copies && name; ++i) {
+        bodies_.define(copies == 1 ? *name : *name + "[" + std::to_string(i) + "]", -1, pointer, d_);
+      }
+      return;
+    }
+    b.name = *name;
+    b.shape = *shape;
+    b.material = *material;
+    if (path) b.path = *path;
+    add_bodies(b, pointer);
+  }
+
+  std::optional<int> lookup(const ObjectReader& r, std::string_view key, const NameTable& names) {
+    const Json* ref = r.get(key, key != "path");
+    if (ref == nullptr) return std::nullopt;
+    return names.find(*ref, r.pointer(key), d_);
+  }
+
+  void read_array(const Json& value, const std::string& pointer, BodyEntry& b) {
+    const ObjectReader a(value, pointer, d_, {"count", "spacing", "jitter"});
+    if (const Json* count = a.get("count", true)) {
+      if (!count->is_array() || count->size() != 3) {
+        d_.error(a.pointer("count"), "must be an array of 3 integers [nx, ny, nz], got " + scene::describe(*count));
+      } else {
+        for (size_t i = 0; i < 3; ++i) {
+          b.count[i] = scene::read_int((*count)[i], child_pointer(a.pointer("count"), i), 1, kMaxSceneBodies, d_)
+                           .value_or(1);
+        }
+      }
+    }
+    if (const std::optional<Vec3> spacing = a.vec3("spacing", Range::kAny)) b.spacing = *spacing;
+    if (const Json* jitter = a.get("jitter")) {
+      const ObjectReader j(*jitter, a.pointer("jitter"), d_, {"position", "degrees", "seed"});
+      b.jitter_position = j.number_or("position", 0.0, Range::kNonNegative);
+      b.jitter_radians = j.number_or("degrees", 0.0, Range::kNonNegative) * std::numbers::pi / 180.0;
+      b.seed = static_cast<std::uint64_t>(j.int_or("seed", 0, 0, INT_MAX));
+    }
+  }
+
+  // The bodies of one entry: its copies, each placed and set moving.
+  void add_bodies(const BodyEntry& b, const std::string& pointer) {
+    const Shape& shape = world_.shapes[static_cast<size_t>(b.shape)];
+    const Vec3 com = shape.center_of_mass();
+    const bool single = b.count[0] * b.count[1] * b.count[2] == 1;
+    int copy = 0;
+    for (int k = 0; k < b.count[2]; ++k) {
+      for (int j = 0; j < b.count[1]; ++j) {
+        for (int i = 0; i < b.count[0]; ++i, ++copy) {
+          Body body;
+          body.name = single ? b.name : b.name + "[" + std::to_string(copy) + "]";
+          body.kind = b.kind;
+          body.shape = b.shape;
+          body.material = b.material;
+          body.color = b.color;
+          Pose pose = b.pose;
+          pose.position += Vec3(i, j, k).cwiseProduct(b.spacing);
+          if (b.jitter_position > 0.0 || b.jitter_radians > 0.0) {
+            const std::uint64_t stream = static_cast<std::uint64_t>(copy) * 8;
+            const Vec3 offset(jitter_unit(b.seed, stream), jitter_unit(b.seed, stream + 1),
+                              jitter_unit(b.seed, stream + 2));
+            Vec3 axis(jitter_unit(b.seed, stream + 3), jitter_unit(b.seed, stream + 4),
+                      jitter_unit(b.seed, stream + 5));
+            axis = axis.norm() > 1e-3 ? Vec3(axis.normalized()) : Vec3::UnitZ();
+            const double angle = b.jitter_radians * jitter_unit(b.seed, stream + 6);
+            pose.position += b.jitter_position * offset;
+            pose.orientation = (Quat(Eigen::AngleAxisd(angle, axis)) * pose.orientation).normalized();
+          }
+          place(body, pose, com, b);
+          const int index = static_cast<int>(world_.bodies.size());
+          if (!check_mass(body, pointer)) {
+            bodies_.define(body.name, -1, pointer, d_);
+            return;
+          }
+          bodies_.define(body.name, index, pointer, d_);
+          world_.bodies.push_back(std::move(body));
+        }
+      }
+    }
+  }
+
+  // Sets the state from the pose of the shape's own frame: the body's x is
+  // its centre of mass, x = x_user + R c with c the centre in the user frame.
+  void place(Body& body, const Pose& user_pose, const Vec3& com, const BodyEntry& b) {
+    world_.assign_mass(body);
+    if (body.kind == BodyKind::kAnimated) {
+      // The path of the centre of mass: each key moved by R_key c.
+      const ScenePath& source = scene_paths_[static_cast<size_t>(b.path)];
+      std::vector<Keyframe> keys = source.keys;
+      for (Keyframe& key : keys) key.pose.position += key.pose.orientation * com;
+      body.path = static_cast<int>(world_.paths.size());
+      world_.paths.emplace_back(std::move(keys), source.interpolation);
+      const PathSample start = world_.paths.back().sample(0.0);
+      body.x = start.pose.position;
+      body.q = start.pose.orientation;
+      body.kinematic_v = start.velocity;
+      body.kinematic_omega = start.angular_velocity;
+      return;
+    }
+    body.q = user_pose.orientation;
+    body.x = user_pose.position + body.q * com;
+    if (body.is_dynamic()) {
+      // Momenta of section 2.1: p = m v, l = I_world ω with I_world = R I Rᵀ.
+      body.p = body.mass * b.velocity;
+      body.l = body.inertia_world() * b.angular_velocity;
+    }
+  }
+
+  bool check_mass(const Body& body, const std::string& pointer) {
+    if (!body.is_dynamic()) return true;
+    if (!(body.mass > 0.0) || !std::isfinite(body.mass) || !body.inv_inertia.allFinite() ||
+        !body.inertia.allFinite()) {
+      d_.error(pointer, "mass must be positive and finite, got " + scene::describe(Json(body.mass)) +
+                            " (density × volume of the shape; check both)");
+      return false;
+    }
+    if (!body.p.allFinite() || !body.l.allFinite() || !body.x.allFinite()) {
+      d_.error(pointer, "its momentum or position overflows: velocity or position is too large");
+      return false;
+    }
+    return true;
+  }
+
+  void read_joint(const Json& value, const std::string& pointer) {
+    const ObjectReader r(value, pointer, d_, {"bodies", "point"});
+    const std::optional<Vec3> point = r.vec3("point", Range::kAny);
+    const Json* list = r.get("bodies", true);
+    if (list == nullptr) return;
+    if (!list->is_array() || list->empty() || list->size() > 2) {
+      d_.error(r.pointer("bodies"), "must be an array of one body name (jointed to the world) or two, got " +
+                                        scene::describe(*list));
+      return;
+    }
+    std::array<std::optional<int>, 2> ends;
+    for (size_t i = 0; i < list->size(); ++i) {
+      ends[i] = bodies_.find((*list)[i], child_pointer(r.pointer("bodies"), i), d_);
+    }
+    if (!point || !ends[0] || (list->size() == 2 && !ends[1])) return;
+    if (ends[0] == ends[1]) {
+      d_.error(r.pointer("bodies"), "a joint links two different bodies");
+      return;
+    }
+    const Body& a = world_.bodies[static_cast<size_t>(*ends[0])];
+    const Body* b = ends[1] ? &world_.bodies[static_cast<size_t>(*ends[1])] : nullptr;
+    if (!a.is_dynamic() && (b == nullptr || !b->is_dynamic())) {
+      d_.error(r.pointer("bodies"), "a joint needs at least one dynamic body");
+      return;
+    }
+    // The common point in each body's coordinates (section 3.3): q_body = Rᵀ (q - x).
+    Joint joint;
+    joint.body_a = *ends[0];
+    joint.anchor_a = a.pose().apply_inverse(*point);
+    if (b != nullptr) {
+      joint.body_b = *ends[1];
+      joint.anchor_b = b->pose().apply_inverse(*point);
+    } else {
+      joint.anchor_b = *point;
+    }
+    world_.joints.push_back(joint);
+  }
+
+  void read_event(const Json& value, const std::string& pointer) {
+    const ObjectReader r(value, pointer, d_, {"type", "frame", "center", "radius", "impulse"});
+    const std::optional<int> type = r.choice("type", {"blast"}, true);
+    BlastEvent e;
+    const std::optional<int> frame = r.integer("frame", 0, INT_MAX);
+    const std::optional<Vec3> center = r.vec3("center", Range::kAny);
+    const std::optional<double> radius = r.number("radius", Range::kPositive);
+    const std::optional<double> impulse = r.number("impulse", Range::kNonNegative);
+    if (!type || !frame || !center || !radius || !impulse) return;
+    e.frame = *frame;
+    e.center = *center;
+    e.radius = *radius;
+    e.impulse = *impulse;
+    world_.events.push_back(e);
+  }
+
+  Diagnostics& d_;
+  std::filesystem::path base_dir_;
+  World world_;
+  NameTable materials_{"material"}, shapes_{"shape"}, paths_{"path"}, bodies_{"body"};
+  std::vector<ScenePath> scene_paths_;
+};
+
+}  // namespace
+
+Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
+                              const std::string& display_name) {
+  Diagnostics d(display_name);
+  const std::optional<Json> root = scene::parse_json(json, d);
+  if (!root || !d.empty()) return Error{d.message()};
+  SceneReader reader(d, base_dir);
+  std::optional<World> world = reader.read(*root, std::filesystem::path(display_name).stem().string());
+  if (!world) return Error{d.message()};
+  return std::move(*world);
+}
+
+Result<World> load_scene_file(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return Error{name + ": " + (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file")};
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{name + ": cannot be opened"};
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return Error{name + ": read error"};
+  return load_scene_text(text, path.parent_path(), name);
+}
+
+}  // namespace oba

@@ -1,0 +1,32 @@
+// Loading a scene file (docs/scene-format.md) into a World.
+//
+// The loader checks everything and never stops at the first problem: on
+// failure the error lists every problem found, one per line, as
+//   <file>:<JSON pointer>: <reason>     e.g. stack.json:/bodies/3/velocity/2: must be finite
+//   <file>:<line>:<column>: <reason>    when the text is not JSON at all.
+// No input makes it crash or hang: sizes that would cost unbounded time or
+// memory (bodies, hull points, parts, nesting) are bounded and reported.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "oba/util/result.h"
+#include "oba/world/world.h"
+
+namespace oba {
+
+// The most bodies a scene may have, generated copies included.
+inline constexpr int kMaxSceneBodies = 100000;
+
+// Reads the file at `path`; mesh files are resolved against its folder and
+// messages name the file as `path` spells it.
+Result<World> load_scene_file(const std::filesystem::path& path);
+
+// Reads a scene from `json`; relative mesh paths are resolved against
+// `base_dir`, and messages name the scene `display_name`.
+Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
+                              const std::string& display_name = "scene");
+
+}  // namespace oba
