@@ -1,0 +1,9 @@
+oba_add_test(io_tests
+  SOURCES
+    atomic_file_test.cpp
+    csv_test.cpp
+    trajectory_test.cpp
+    stats_test.cpp
+    triangle_mesh_test.cpp
+    gltf_recorder_test.cpp
+  LIBS oba_io TinyGLTF::TinyGLTF)
