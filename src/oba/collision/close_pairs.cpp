@@ -1,0 +1,55 @@
+#include "oba/collision/close_pairs.h"
+
+namespace oba::collision {
+
+PlacedPart place(const World& world, std::span<const Pose> poses, int body, int part) {
+  const Body& b = world.bodies[static_cast<size_t>(body)];
+  return PlacedPart(world.shape_of(b).parts()[static_cast<size_t>(part)], poses[static_cast<size_t>(body)], body, part);
+}
+
+const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world, std::span<const Pose> poses,
+                                                                  double close_distance) {
+  ++stamp_;
+  close_.clear();
+  for (const PartPair& pair : broad_.find_pairs(world, poses, close_distance)) {
+    Entry& entry = caches_[pair];
+    entry.stamp = stamp_;
+    const PlacedPart a = place(world, poses, pair.body_a, pair.part_a);
+    const PlacedPart b = place(world, poses, pair.body_b, pair.part_b);
+    const SeparatingPlane plane = separating_plane(a, b, entry.cache, scratch_);
+    if (plane.close(close_distance)) close_.push_back(ClosePair{pair, plane});
+  }
+  // Pairs that left the broad phase lose their cache.
+  std::erase_if(caches_, [this](const auto& item) { return item.second.stamp != stamp_; });
+  return close_;
+}
+
+const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world) {
+  own_poses_.resize(world.bodies.size());
+  for (size_t i = 0; i < world.bodies.size(); ++i) own_poses_[i] = world.bodies[i].pose();
+  return find_close_pairs(world, own_poses_, world.settings.solver.close_distance);
+}
+
+std::vector<Overlap> find_overlaps(const World& world, double tolerance) {
+  std::vector<Pose> poses(world.bodies.size());
+  for (size_t i = 0; i < world.bodies.size(); ++i) poses[i] = world.bodies[i].pose();
+  BroadPhase broad;
+  NarrowPhaseScratch scratch;
+  std::vector<Overlap> overlaps;
+  for (const PartPair& pair : broad.find_pairs(world, poses, 0.0)) {
+    PairCache cache;
+    const SeparatingPlane plane = separating_plane(place(world, poses, pair.body_a, pair.part_a),
+                                                   place(world, poses, pair.body_b, pair.part_b), cache, scratch);
+    const double depth = -plane.distance;
+    if (depth <= tolerance) continue;
+    // Pairs come sorted by bodies: parts of one body pair are adjacent.
+    if (!overlaps.empty() && overlaps.back().body_a == pair.body_a && overlaps.back().body_b == pair.body_b) {
+      if (depth > overlaps.back().depth) overlaps.back() = Overlap{pair.body_a, pair.body_b, pair.part_a, pair.part_b, depth};
+    } else {
+      overlaps.push_back(Overlap{pair.body_a, pair.body_b, pair.part_a, pair.part_b, depth});
+    }
+  }
+  return overlaps;
+}
+
+}  // namespace oba::collision

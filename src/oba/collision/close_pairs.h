@@ -1,0 +1,80 @@
+// Close pairs (section 3.1.1): the broad phase, then the separating plane of
+// every candidate, keeping the pairs closer than a threshold or overlapping.
+//
+// The detector owns the per-pair caches (last simplex, last separating axis)
+// so that they survive between the iterations of a position update and
+// between frames; a cache is dropped when its pair leaves the broad phase.
+// After the first calls nothing is allocated unless new pairs appear.
+#pragma once
+
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "oba/collision/broad_phase.h"
+#include "oba/collision/placed_part.h"
+#include "oba/collision/separating_plane.h"
+#include "oba/world/world.h"
+
+namespace oba::collision {
+
+struct ClosePair {
+  PartPair parts;
+  SeparatingPlane plane;
+};
+
+// The part `part` of body `body` of `world` at poses[body].
+PlacedPart place(const World& world, std::span<const Pose> poses, int body, int part);
+
+class CollisionDetector {
+ public:
+  // The close pairs of `world` with its bodies at `poses` (one per body):
+  // separating plane distance below `close_distance`, or overlapping. Sorted
+  // by PartPair; valid until the next call.
+  const std::vector<ClosePair>& find_close_pairs(const World& world, std::span<const Pose> poses,
+                                                 double close_distance);
+  // The same at the bodies' own poses and the scene's close distance.
+  const std::vector<ClosePair>& find_close_pairs(const World& world);
+
+  // Scratch for the narrow-phase calls a caller makes itself.
+  NarrowPhaseScratch& scratch() { return scratch_; }
+  // The cache of a pair (created cold if unknown).
+  PairCache& cache(const PartPair& pair) { return caches_[pair].cache; }
+
+ private:
+  struct PairHash {
+    size_t operator()(const PartPair& p) const {
+      size_t h = static_cast<size_t>(p.body_a) * 0x9E3779B97F4A7C15ull;
+      h ^= static_cast<size_t>(p.part_a) + 0x7F4A7C15 + (h << 6) + (h >> 2);
+      h ^= static_cast<size_t>(p.body_b) * 0xBF58476D1CE4E5B9ull + (h << 6) + (h >> 2);
+      h ^= static_cast<size_t>(p.part_b) + 0x94D049BB + (h << 6) + (h >> 2);
+      return h;
+    }
+  };
+  struct Entry {
+    PairCache cache;
+    unsigned stamp = 0;
+  };
+
+  BroadPhase broad_;
+  std::unordered_map<PartPair, Entry, PairHash> caches_;
+  std::vector<ClosePair> close_;
+  std::vector<Pose> own_poses_;
+  NarrowPhaseScratch scratch_;
+  unsigned stamp_ = 0;
+};
+
+// Two bodies whose parts overlap by more than `tolerance` (metres).
+struct Overlap {
+  int body_a = -1, body_b = -1;  // body_a < body_b
+  int part_a = -1, part_b = -1;  // the deepest pair of their parts
+  double depth = 0.0;
+};
+
+// Every pair of bodies that may collide (not both static or animated, not
+// linked by a joint) whose parts overlap by more than `tolerance`: the scene
+// loader's check of a start state and the tests' check of every frame.
+// Sorted by bodies.
+std::vector<Overlap> find_overlaps(const World& world, double tolerance);
+
+}  // namespace oba::collision
