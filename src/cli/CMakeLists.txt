@@ -1,1 +1,12 @@
-# The oba executable (added once its commands land).
+# The oba executable: one file per sub-command.
+add_executable(oba
+  main.cpp
+  progress.cpp
+  interrupt.cpp
+  run_command.cpp
+  info_command.cpp
+  validate_command.cpp
+  view_command.cpp)
+target_link_libraries(oba PRIVATE oba_options oba_sim oba_scene oba_io CLI11::CLI11)
+# `oba view` and `oba render` find the viewer's scripts in the source tree.
+target_compile_definitions(oba PRIVATE OBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
