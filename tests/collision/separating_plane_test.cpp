@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "reference.h"
 
@@ -149,7 +150,9 @@ TEST_P(RandomPairs, PlaneSeparatesAndDistanceMatchesBruteForce) {
   // Both regimes are exercised.
   EXPECT_GT(tally.separated, count / 5);
   EXPECT_GT(tally.overlapping, count / 10);
-  RecordProperty("worst_relative_distance_error", std::to_string(tally.worst_distance_error));
+  std::ostringstream worst;
+  worst << std::scientific << tally.worst_distance_error;
+  RecordProperty("worst_relative_distance_error", worst.str());
 }
 
 // 0 box, 1 random polyhedron (5–50 points), 2 sphere.

@@ -73,17 +73,23 @@ double side(const Vec2& a, const Vec2& b, const Vec2& p) {
   return cross(e, p - a) / e.norm();
 }
 
+// Where the edge cur → next crosses the line of signed distances fc, fn:
+// the tolerance only classifies points, the crossing is on the true line.
+Vec2 crossing(const Vec2& cur, const Vec2& next, double fc, double fn) {
+  return cur + std::clamp(fc / (fc - fn), 0.0, 1.0) * (next - cur);
+}
+
 // Clips the segment s0 s1 by the counter-clockwise polygon; appends the
-// surviving endpoints.
+// surviving endpoints. Points within eps outside an edge count as inside.
 void clip_segment(const Vec2& s0, const Vec2& s1, const std::vector<Vec2>& poly, double eps, std::vector<Vec2>& out) {
   double t0 = 0.0, t1 = 1.0;
   for (size_t i = 0; i < poly.size(); ++i) {
     const Vec2& a = poly[i];
     const Vec2& b = poly[(i + 1) % poly.size()];
-    const double f0 = side(a, b, s0) + eps, f1 = side(a, b, s1) + eps;
-    if (f0 < 0.0 && f1 < 0.0) return;
-    if (f0 < 0.0) t0 = std::max(t0, f0 / (f0 - f1));
-    if (f1 < 0.0) t1 = std::min(t1, f0 / (f0 - f1));
+    const double f0 = side(a, b, s0), f1 = side(a, b, s1);
+    if (f0 < -eps && f1 < -eps) return;
+    if (f0 < -eps) t0 = std::max(t0, f0 / (f0 - f1));
+    if (f1 < -eps) t1 = std::min(t1, f0 / (f0 - f1));
   }
   if (t0 > t1) return;
   out.push_back(s0 + t0 * (s1 - s0));
@@ -124,12 +130,14 @@ void clip_polygon(const std::vector<Vec2>& subject, const std::vector<Vec2>& cli
     for (size_t k = 0; k < s.clip_in.size(); ++k) {
       const Vec2& cur = s.clip_in[k];
       const Vec2& next = s.clip_in[(k + 1) % s.clip_in.size()];
-      const double fc = side(a, b, cur) + eps, fn = side(a, b, next) + eps;
-      if (fc >= 0.0) {
-        if (fn < 0.0) s.clip_out.push_back(cur + fc / (fc - fn) * (next - cur));
-        else s.clip_out.push_back(next);
-      } else if (fn >= 0.0) {
-        s.clip_out.push_back(cur + fc / (fc - fn) * (next - cur));
+      const double fc = side(a, b, cur), fn = side(a, b, next);
+      const bool cur_in = fc >= -eps, next_in = fn >= -eps;
+      if (cur_in && next_in) {
+        s.clip_out.push_back(next);
+      } else if (cur_in) {
+        s.clip_out.push_back(crossing(cur, next, fc, fn));
+      } else if (next_in) {
+        s.clip_out.push_back(crossing(cur, next, fc, fn));
         s.clip_out.push_back(next);
       }
     }
