@@ -189,52 +189,70 @@ TEST(GltfRecorder, WritesTheFileAtomically) {
   EXPECT_EQ(files, 1u);
 }
 
-// Runs the Khronos glTF validator (tools/gltf-validate) on `path` with
-// --strict: warnings fail too. Sets `skip` when node or the validator is absent.
-std::string validate(const std::filesystem::path& path, int& status, std::string& skip) {
+// Runs the Khronos glTF validator (tools/gltf-validate) with --strict, so
+// that warnings fail too (the test also demands no infos or hints), on `files`: returns its exit status and sets
+// `output` to what it printed. Sets `skip` when node or the validator is absent.
+int validate(const std::vector<std::filesystem::path>& files, std::string& output, std::string& skip) {
   const std::filesystem::path tool = std::filesystem::path(OBA_SOURCE_DIR) / "tools" / "gltf-validate";
   if (std::system("node --version > /dev/null 2>&1") != 0) {
     skip = "node is not installed (scripts/setup.sh installs it)";
-    return {};
+    return -1;
   }
   if (!std::filesystem::exists(tool / "node_modules" / "gltf-validator")) {
     skip = "the glTF validator is not installed: run scripts/setup.sh (npm ci in tools/gltf-validate)";
-    return {};
+    return -1;
   }
-  const std::string command = "node '" + (tool / "validate.mjs").string() + "' --strict '" + path.string() + "' 2>&1";
+  std::string command = "node '" + (tool / "validate.mjs").string() + "' --strict";
+  for (const std::filesystem::path& f : files) command += " '" + f.string() + "'";
+  command += " 2>&1";
   std::FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) {
-    status = -1;
-    return "cannot run " + command;
+    output = "cannot run " + command;
+    return -1;
   }
-  std::string output;
   std::array<char, 4096> buffer;
   while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
   const int raw = pclose(pipe);
-  status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return output;
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
-TEST(GltfRecorder, KhronosValidatorFindsNoErrorOrWarning) {
+TEST(GltfRecorder, KhronosValidatorFindsNoIssueAtAll) {
   const std::filesystem::path dir = test::fresh_dir("gltf_validate");
   const RecordedRun run = record_run(40, dir);
   const std::filesystem::path animated = dir / "animated.glb";
   ASSERT_TRUE(write_file_atomically(animated, run.glb).ok());
 
-  // Only static bodies: a file with no animation at all.
+  // Only static bodies: a file with no animation.
   World still = test::make_test_world();
   for (Body& b : still.bodies) b.kind = BodyKind::kStatic;
   const std::filesystem::path motionless = dir / "static.glb";
   ASSERT_TRUE(GltfRecorder(still).write(motionless).ok());
 
-  for (const std::filesystem::path& path : {animated, motionless}) {
-    int status = 0;
-    std::string skip;
-    const std::string report = validate(path, status, skip);
-    if (!skip.empty()) GTEST_SKIP() << skip;
-    EXPECT_EQ(status, 0) << report;
-    EXPECT_NE(report.find("0 errors, 0 warnings"), std::string::npos) << report;
+  // No bodies at all.
+  World empty;
+  const std::filesystem::path nothing = dir / "empty.glb";
+  ASSERT_TRUE(GltfRecorder(empty).write(nothing).ok());
+
+  // The control: the same animation with its interpolation misspelt (same
+  // length, so the GLB stays well formed) must fail, or the check proves nothing.
+  std::vector<std::byte> bad = run.glb;
+  const std::string text(reinterpret_cast<const char*>(bad.data()), bad.size());
+  const size_t at = text.find("\"LINEAR\"");
+  ASSERT_NE(at, std::string::npos);
+  bad[at + 6] = std::byte{'X'};
+  const std::filesystem::path broken = dir / "broken.glb";
+  ASSERT_TRUE(write_file_atomically(broken, bad).ok());
+
+  std::string output, skip;
+  const int status = validate({animated, motionless, nothing, broken}, output, skip);
+  if (!skip.empty()) GTEST_SKIP() << skip;
+  EXPECT_EQ(status, 1) << output;
+  for (const std::filesystem::path& good : {animated, motionless, nothing}) {
+    EXPECT_NE(output.find("validate: " + good.string() + ": 0 errors, 0 warnings, 0 infos, 0 hints"), std::string::npos)
+        << good << "\n" << output;
   }
+  EXPECT_NE(output.find("validate: " + broken.string() + ": "), std::string::npos) << output;
+  EXPECT_EQ(output.find("validate: " + broken.string() + ": 0 errors, 0 warnings"), std::string::npos) << output;
 }
 
 }  // namespace

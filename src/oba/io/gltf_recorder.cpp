@@ -76,8 +76,10 @@ class BufferBuilder {
     return add_accessor(std::move(accessor));
   }
 
-  // Hands the data to the model as its only buffer, stored in the GLB's BIN chunk.
+  // Hands the data to the model as its only buffer, stored in the GLB's BIN
+  // chunk; none for a world without bodies (a buffer may not be empty).
   void finish() {
+    if (data_.empty()) return;
     data_.resize((data_.size() + 3) & ~size_t{3}, 0);
     tinygltf::Buffer buffer;
     buffer.data = std::move(data_);
@@ -182,15 +184,17 @@ std::vector<std::byte> GltfRecorder::glb() const {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "oba";
-  // Viewers read the frame rate from the keyframe times; Blender's importer
-  // and the project's own tools read it from here.
+  // Players read the frame rate from here (the viewer) or from the keyframe
+  // times. The scene carries it too: Blender turns scene extras into custom
+  // properties of its scene, so a script there finds bpy.context.scene["frame_rate"].
   tinygltf::Value::Object extras;
   extras["frame_time"] = tinygltf::Value(frame_time_);
   extras["frame_rate"] = tinygltf::Value(1.0 / frame_time_);
   extras["first_frame"] = tinygltf::Value(frames_.front());
   extras["frames"] = tinygltf::Value(frame_count());
   extras["up_axis"] = tinygltf::Value(std::string("scene +z is glTF +y"));
-  model.asset.extras = tinygltf::Value(std::move(extras));
+  const tinygltf::Value extras_value(std::move(extras));
+  model.asset.extras = extras_value;
 
   BufferBuilder buffer(model);
   for (const Vec3& color : colors_) {
@@ -226,6 +230,7 @@ std::vector<std::byte> GltfRecorder::glb() const {
 
   tinygltf::Scene scene;
   scene.name = name_;
+  scene.extras = extras_value;
   for (const Node& node : nodes_) {
     tinygltf::Node gltf_node;
     gltf_node.name = node.name;
