@@ -52,8 +52,12 @@ class SceneSax : public nlohmann::json_sax<Json> {
     return true;
   }
 
-  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) override {
-    report_at(position, bare_message(e.what()));
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
+    // A syntax error is placed at the character that broke it; a number that
+    // overflows (out_of_range 406) at its first digit, which is more useful
+    // than its last.
+    const bool overflow = e.id == 406 && token.size() <= position;
+    report_at(overflow ? position - token.size() + 1 : position, bare_message(e.what()));
     return false;
   }
 

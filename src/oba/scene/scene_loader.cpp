@@ -284,7 +284,10 @@ class SceneReader {
                "the scene would have more than " + std::to_string(kMaxSceneBodies) + " bodies");
       return;
     }
-    if (!name || !shape || !material || d_.count() != before) {
+    // A reference to an entry that failed to load is reported there, not
+    // here, so a missing index also means the body cannot be built.
+    const bool path_ok = b.kind != BodyKind::kAnimated || path.has_value();
+    if (!name || !shape || !material || !path_ok || d_.count() != before) {
       for (long long i = 0; i < copies && name; ++i) {
         bodies_.define(copies == 1 ? *name : *name + "[" + std::to_string(i) + "]", -1, pointer, d_);
       }
