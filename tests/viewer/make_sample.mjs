@@ -6,13 +6,13 @@
 // DIR/animation.glb, trajectory.csv, stats.csv and contacts.csv for a static
 // floor, two boxes and a two-part compound moving on closed-form paths (a
 // parabolic fall and a constant spin), 30 frames at 30 frames per second. The
-// viewer tests use it when no `oba` executable is built, so that the viewer can
-// be tested on its own; the Blender test prefers a real run (see
-// CMakeLists.txt). The .glb follows the layout GltfRecorder documents: one
-// root node turning the scene's z-up into glTF's y-up, one child node per
-// body named after it with a mesh in body coordinates (a compound: one mesh,
-// one primitive per part), one animation with LINEAR samplers at
-// t = frame · frame_time.
+// viewer tests use it when no `oba` executable is built, so that the viewer
+// can be tested on its own (see CMakeLists.txt). The .glb has the layout of
+// GltfRecorder (src/oba/io/gltf_recorder.h): one node per body named after it,
+// with a mesh in body coordinates (a compound: one mesh, one primitive per
+// part), one animation with LINEAR samplers at t = frame · frame_time, every
+// value in glTF's axes, (x, y, z) -> (x, z, -y) (src/oba/io/gltf_axes.h),
+// and the frame rate in the asset's extras.
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 
@@ -32,6 +32,10 @@ const bodies = [
   { name: 'jack', kind: 'dynamic', parts: [part([0.4, 0.08, 0.08]), part([0.08, 0.08, 0.4])], color: [0.9, 0.7, 0.1],
     pose: (t) => ({ x: [0, -0.8, 1 + t], q: axisAngle([1, 1, 0], 4 * t) }) },
 ];
+
+// Scene (z up) to glTF (y up) axes: the change of basis C of gltf_axes.h.
+const toGltf = ([x, y, z]) => [x, z, -y];
+const toGltfRotation = ([w, x, y, z]) => [x, z, -y, w];
 
 function axisAngle(axis, angle) {
   const n = Math.hypot(...axis);
@@ -88,10 +92,10 @@ function boxPrimitive({ h, c }, material) {
         p[axis] = sign * h[axis];
         p[u] = a * h[u];
         p[v] = b * h[v];
-        positions.push(p[0] + c[0], p[1] + c[1], p[2] + c[2]);
+        positions.push(...toGltf([p[0] + c[0], p[1] + c[1], p[2] + c[2]]));
         const n = [0, 0, 0];
         n[axis] = sign;
-        normals.push(...n);
+        normals.push(...toGltf(n));
       }
       // Counter-clockwise seen from outside.
       if (sign > 0) indices.push(base, base + 1, base + 2, base, base + 2, base + 3);
@@ -126,27 +130,24 @@ const samples = bodies.map((b) => {
   }
   return out;
 });
-const nodes = [{ name: 'oba z-up', rotation: [-Math.SQRT1_2, 0, 0, Math.SQRT1_2], children: bodies.map((_, i) => i + 1) }];
-bodies.forEach((b, i) => {
-  const s = samples[i][0];
-  nodes.push({ name: b.name, mesh: i, translation: s.x, rotation: [s.q[1], s.q[2], s.q[3], s.q[0]] });
-});
+const nodes = bodies.map((b, i) => ({
+  name: b.name, mesh: i, translation: toGltf(samples[i][0].x), rotation: toGltfRotation(samples[i][0].q) }));
 const times = addAccessor(Float32Array.from({ length: frames }, (_, f) => f * frameTime), 'SCALAR', 5126, undefined, true);
 const channels = [];
 const samplers = [];
 bodies.forEach((b, i) => {
   if (b.kind === 'static') return;
-  const translation = new Float32Array(samples[i].flatMap((s) => s.x));
-  const rotation = new Float32Array(samples[i].flatMap((s) => [s.q[1], s.q[2], s.q[3], s.q[0]]));
+  const translation = new Float32Array(samples[i].flatMap((s) => toGltf(s.x)));
+  const rotation = new Float32Array(samples[i].flatMap((s) => toGltfRotation(s.q)));
   samplers.push({ input: times, output: addAccessor(translation, 'VEC3', 5126, undefined, false), interpolation: 'LINEAR' });
-  channels.push({ sampler: samplers.length - 1, target: { node: i + 1, path: 'translation' } });
+  channels.push({ sampler: samplers.length - 1, target: { node: i, path: 'translation' } });
   samplers.push({ input: times, output: addAccessor(rotation, 'VEC4', 5126, undefined, false), interpolation: 'LINEAR' });
-  channels.push({ sampler: samplers.length - 1, target: { node: i + 1, path: 'rotation' } });
+  channels.push({ sampler: samplers.length - 1, target: { node: i, path: 'rotation' } });
 });
 const gltf = {
-  asset: { version: '2.0', generator: 'oba tests/viewer/make_sample.mjs', extras: { frame_rate: frameRate, frames } },
+  asset: { version: '2.0', generator: 'oba tests/viewer/make_sample.mjs', extras: { frame_time: frameTime, frame_rate: frameRate, first_frame: 0, frames } },
   scene: 0,
-  scenes: [{ name: 'sample', nodes: [0] }],
+  scenes: [{ name: 'sample', nodes: nodes.map((_, i) => i) }],
   nodes,
   meshes,
   materials,

@@ -149,6 +149,7 @@ async function show(files, sourceLabel) {
   view.setContacts(null);
   const haveContacts = files.contacts && !files.contacts.missing;
   $('show-points').disabled = $('show-normals').disabled = !haveContacts;
+  if (files.contacts?.missing) message('note', files.contacts.missing);
   if (haveContacts) {
     try {
       view.setContacts(parseTable(files.contacts.text,

@@ -1,11 +1,11 @@
 // The 3D view: the bodies of animation.glb posed at one frame, lit, over a
 // ground grid, with the frame's contact points and normals on request.
 //
-// Coordinates. The scene is z-up; glTF and three.js are y-up. The .glb turns
-// one into the other with its root node (docs/outputs.md), so the loaded
-// scene is already y-up here. What the viewer adds in scene coordinates (the
-// grid on the plane z = 0, the contacts of contacts.csv) goes into `sceneFrame`,
-// a group with the same z-up to y-up rotation: (x, y, z) -> (x, z, -y).
+// Coordinates. The scene is z-up; glTF and three.js are y-up. The .glb is
+// written in glTF's axes, (x, y, z) -> (x, z, -y) (docs/outputs.md), so the
+// loaded scene is upright here as it is. What the viewer adds in scene
+// coordinates (the grid on the plane z = 0, the contacts of contacts.csv) goes
+// into `sceneFrame`, a group that makes the same change of axes.
 //
 // Frames. The animation has one key per frame at t = frame · frame_time with
 // LINEAR samplers; the view only ever shows key times, so what it draws at a
@@ -92,7 +92,7 @@ export class SceneView {
     if (this.model) this.scene.remove(this.model);
     this.model = gltf.scene;
     this.scene.add(this.model);
-    // A body is a node with a mesh (docs/outputs.md); the root node has none.
+    // A body is a node with a mesh (docs/outputs.md).
     this.bodyCount = (gltf.parser.json.nodes ?? []).filter((n) => n.mesh !== undefined).length;
 
     // One key per frame. The frame rate is in the asset's extras; without it,
