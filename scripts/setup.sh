@@ -13,6 +13,8 @@ packages=(
   libcli11-dev           # the oba command line
   libtinygltf-dev        # glTF 2.0 output
   libgtest-dev libgmock-dev libbenchmark-dev
+  chromium               # headless browser of `oba render` and the viewer tests (tests/viewer)
+  blender python3-numpy  # the Blender import test; its glTF importer needs numpy
 )
 
 missing=()
@@ -45,4 +47,8 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 if [ -f "$here/tools/gltf-validate/package-lock.json" ] && [ ! -d "$here/tools/gltf-validate/node_modules" ]; then
   echo "setup: installing the glTF validator (npm ci)"
   (cd "$here/tools/gltf-validate" && npm ci --silent --no-audit --no-fund)
+fi
+if [ -f "$here/viewer/package-lock.json" ] && [ ! -d "$here/viewer/node_modules" ]; then
+  echo "setup: installing the viewer's npm packages (npm ci)"
+  (cd "$here/viewer" && npm ci --silent --no-audit --no-fund)
 fi
