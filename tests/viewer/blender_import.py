@@ -5,6 +5,8 @@
 #
 # - every body is one object, named after the body, holding all of its parts
 #   (a compound's convex parts in one mesh), with no parent;
+# - the Blender scene carries the run's frame rate (custom property
+#   frame_rate, from the glTF scene's extras);
 # - each moving body has LINEAR keyframes on location and rotation at every
 #   frame of the trajectory, on the frame numbers of the run when Blender's
 #   frame rate is the scene's (asset.extras.frame_rate);
@@ -110,6 +112,11 @@ def main(glb_path, trajectory_path):
     result = bpy.ops.import_scene.gltf(filepath=glb_path)
     if not check(result == {"FINISHED"}, f"Blender's glTF importer returned {result}"):
         return
+
+    # The frame rate travels with the file: Blender keeps the glTF scene's
+    # extras as custom properties of its scene.
+    check(abs(float(scene.get("frame_rate", 0)) - rate) < 1e-9 * rate,
+          f"the Blender scene has no custom property frame_rate = {rate:g} (glTF scene extras)")
 
     # One object per body, with all of its parts.
     mesh_objects = [o for o in scene.objects if o.type == "MESH"]

@@ -144,10 +144,12 @@ bodies.forEach((b, i) => {
   samplers.push({ input: times, output: addAccessor(rotation, 'VEC4', 5126, undefined, false), interpolation: 'LINEAR' });
   channels.push({ sampler: samplers.length - 1, target: { node: i, path: 'rotation' } });
 });
+const extras = { frame_time: frameTime, frame_rate: frameRate, first_frame: 0, frames, up_axis: 'scene +z is glTF +y' };
 const gltf = {
-  asset: { version: '2.0', generator: 'oba tests/viewer/make_sample.mjs', extras: { frame_time: frameTime, frame_rate: frameRate, first_frame: 0, frames } },
+  asset: { version: '2.0', generator: 'oba tests/viewer/make_sample.mjs', extras },
   scene: 0,
-  scenes: [{ name: 'sample', nodes: nodes.map((_, i) => i) }],
+  // The scene's extras repeat the asset's: Blender keeps those (docs/outputs.md).
+  scenes: [{ name: 'sample', nodes: nodes.map((_, i) => i), extras }],
   nodes,
   meshes,
   materials,
