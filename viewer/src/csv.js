@@ -56,8 +56,8 @@ function records(text) {
       fieldStarted = true;
     }
   }
-  // Whatever follows the last line feed is an unfinished record.
-  return { records: out, partial: fieldStarted || fields.length > 0 || quoted };
+  // Whatever follows the last line feed is an unfinished record: left out.
+  return out;
 }
 
 // Parses a CSV table. `required` lists the columns the caller cannot do
@@ -74,7 +74,7 @@ export function parseTable(text, { file, required = [] }) {
   } catch (e) {
     throw new CsvError(`${file}: ${e.message}`);
   }
-  const all = parsed.records.filter((r) => !(r.fields.length === 1 && r.fields[0] === ''));
+  const all = parsed.filter((r) => !(r.fields.length === 1 && r.fields[0] === ''));
   let h = 0;
   while (h < all.length && all[h].fields[0].startsWith('#')) ++h;
   if (h >= all.length) throw new CsvError(`${file} has no header row`);
@@ -99,7 +99,9 @@ export function parseTable(text, { file, required = [] }) {
     body.forEach((r, i) => {
       const s = r.fields[k].trim();
       const v = s === '' ? NaN : (special[s.toLowerCase()] ?? Number(s));
-      if (Number.isNaN(v) && s.toLowerCase() !== 'nan') throw new CsvError(`${file}: line ${r.line}, column ${name}: "${r.fields[k]}" is not a number`);
+      if (Number.isNaN(v) && s.toLowerCase() !== 'nan') {
+        throw new CsvError(`${file}: line ${r.line}, column ${name}: "${r.fields[k]}" is not a number`);
+      }
       values[i] = v;
     });
     cache.set(name, values);

@@ -4,8 +4,10 @@
 //
 // URL parameters: frame=K shows scene frame K first; still=1 shows the canvas
 // alone (what `oba render` screenshots). window.oba exposes the state for
-// render.mjs and the tests: state ('loading' | 'ready' | 'error'), frame,
-// frameCount, frameRate, playing, messages, and setFrame(k), play(), pause().
+// render.mjs and the tests: state ('loading' | 'ready' | 'error' | 'empty'),
+// frame (the scene frame on show), index (its key), frameCount, frameRate,
+// playing, contactsShown, messages ({kind, text}), and setFrame(frame),
+// play(), pause().
 import { SceneView } from './scene_view.js';
 import { StatsChart } from './stats_chart.js';
 import { Player } from './player.js';

@@ -1,7 +1,8 @@
 // Playback at the scene's frame rate: which key (frame index) is on show,
 // advanced from the wall clock while playing so that one second of playback
 // is one second of simulated time (times `speed`), whatever the display's
-// refresh rate. Frames are never interpolated: the view shows whole frames.
+// refresh rate; past the last frame it loops. Frames are never interpolated:
+// the view shows whole frames, skipping some when drawing is slow.
 
 export class Player {
   // onFrame(index) is called whenever the frame on show changes.
@@ -12,7 +13,6 @@ export class Player {
     this.index = 0;
     this.speed = 1;
     this.playing = false;
-    this.loop = true;
     this.onPlayingChange = () => {};
   }
 
@@ -66,21 +66,17 @@ export class Player {
       if (!this.playing) return;
       const elapsed = (performance.now() - this.clockStart) / 1000;
       let next = this.clockIndex + Math.floor(elapsed * this.frameRate * this.speed);
+      // Past the last frame, play loops from the first.
       if (next >= this.count) {
-        if (this.loop) {
-          next %= this.count;
-          this.clockStart = performance.now();
-          this.clockIndex = next;
-        } else {
-          next = this.count - 1;
-        }
+        next %= this.count;
+        this.restartClock();
+        this.clockIndex = next;
       }
       if (next !== this.index) {
         this.index = next;
         this.onFrame(this.index);
       }
-      if (!this.loop && next === this.count - 1) this.pause();
-      else this.tick();
+      this.tick();
     });
   }
 }
