@@ -1,15 +1,20 @@
 #include "oba/collision/broad_phase.h"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 namespace oba::collision {
 namespace {
 
+constexpr int kLeafSize = 4;
+
 std::uint64_t pair_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
          static_cast<std::uint32_t>(std::max(a, b));
 }
+
+Aabb merged(const Aabb& a, const Aabb& b) { return Aabb{a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi)}; }
 
 }  // namespace
 
@@ -33,31 +38,65 @@ Aabb part_aabb(const ConvexPart& part, const Mat3& rotation, const Vec3& positio
   return box;
 }
 
-void BroadPhase::sort_along(int axis) {
-  const auto key = [this, axis](int i) { return proxies_[static_cast<size_t>(i)].box.lo[axis]; };
-  const auto less = [&](int i, int j) { return key(i) != key(j) ? key(i) < key(j) : i < j; };
-  if (axis == axis_ && order_.size() == proxies_.size()) {
-    // Insertion sort of last call's order: linear when little moved.
-    const size_t limit = 16 * order_.size() + 64;
-    size_t moves = 0;
-    for (size_t i = 1; i < order_.size() && moves <= limit; ++i) {
-      const int x = order_[i];
-      size_t j = i;
-      for (; j > 0 && less(x, order_[j - 1]); --j) order_[j] = order_[j - 1];
-      order_[j] = x;
-      moves += i - j;
-    }
-    if (moves <= limit) return;
-  } else {
-    order_.resize(proxies_.size());
-    std::iota(order_.begin(), order_.end(), 0);
+// Builds the subtree over items_[begin, end) and returns its node index.
+int BroadPhase::build(int begin, int end) {
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
+  Aabb box = proxies_[static_cast<size_t>(items_[static_cast<size_t>(begin)])].box;
+  Vec3 clo = 0.5 * (box.lo + box.hi), chi = clo;
+  for (int i = begin + 1; i < end; ++i) {
+    const Aabb& b = proxies_[static_cast<size_t>(items_[static_cast<size_t>(i)])].box;
+    box = merged(box, b);
+    const Vec3 c = 0.5 * (b.lo + b.hi);
+    clo = clo.cwiseMin(c);
+    chi = chi.cwiseMax(c);
   }
-  std::sort(order_.begin(), order_.end(), less);
+  nodes_[static_cast<size_t>(index)].box = box;
+  if (end - begin <= kLeafSize) {
+    nodes_[static_cast<size_t>(index)].first = begin;
+    nodes_[static_cast<size_t>(index)].count = end - begin;
+    return index;
+  }
+  int axis = 0;
+  (chi - clo).maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  // Median split by box centre; ties by index, so the tree is deterministic.
+  const auto centre_less = [this, axis](int i, int j) {
+    const Aabb& a = proxies_[static_cast<size_t>(i)].box;
+    const Aabb& b = proxies_[static_cast<size_t>(j)].box;
+    const double ca = a.lo[axis] + a.hi[axis], cb = b.lo[axis] + b.hi[axis];
+    return ca != cb ? ca < cb : i < j;
+  };
+  std::nth_element(items_.begin() + begin, items_.begin() + mid, items_.begin() + end, centre_less);
+  const int left = build(begin, mid);
+  const int right = build(mid, end);
+  nodes_[static_cast<size_t>(index)].left = left;
+  nodes_[static_cast<size_t>(index)].right = right;
+  return index;
+}
+
+// New boxes for the old topology; returns the total area of the nodes.
+double BroadPhase::refit() {
+  double area = 0.0;
+  for (size_t n = nodes_.size(); n-- > 0;) {
+    Node& node = nodes_[n];
+    if (node.left < 0) {
+      node.box = proxies_[static_cast<size_t>(items_[static_cast<size_t>(node.first)])].box;
+      for (int i = 1; i < node.count; ++i) {
+        node.box = merged(node.box, proxies_[static_cast<size_t>(items_[static_cast<size_t>(node.first + i)])].box);
+      }
+    } else {
+      node.box = merged(nodes_[static_cast<size_t>(node.left)].box, nodes_[static_cast<size_t>(node.right)].box);
+    }
+    area += node.box.area();
+  }
+  return area;
 }
 
 const std::vector<PartPair>& BroadPhase::find_pairs(const World& world, std::span<const Pose> poses, double margin) {
   pairs_.clear();
   const double grow = 0.5 * margin;
+  const size_t previous = proxies_.size();
   proxies_.clear();
   dynamic_.resize(world.bodies.size());
   for (size_t b = 0; b < world.bodies.size(); ++b) {
@@ -82,40 +121,47 @@ const std::vector<PartPair>& BroadPhase::find_pairs(const World& world, std::spa
   std::sort(linked_.begin(), linked_.end());
   if (proxies_.size() < 2) return pairs_;
 
-  // The axis of largest variance of the box centres; kept unless another
-  // spreads clearly more, so that the sorted order stays reusable.
-  Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
-  for (const Proxy& p : proxies_) {
-    const Vec3 c = 0.5 * (p.box.lo + p.box.hi);
-    sum += c;
-    sum2 += c.cwiseProduct(c);
+  const bool refittable = !nodes_.empty() && previous == proxies_.size();
+  if (!refittable || refit() > (4.0 / 3.0) * built_area_) {
+    items_.resize(proxies_.size());
+    std::iota(items_.begin(), items_.end(), 0);
+    nodes_.clear();
+    build(0, static_cast<int>(items_.size()));
+    built_area_ = 0.0;
+    for (const Node& node : nodes_) built_area_ += node.box.area();
+    ++rebuilds_;
   }
-  const double n = static_cast<double>(proxies_.size());
-  const Vec3 variance = sum2 / n - (sum / n).cwiseProduct(sum / n);
-  int axis = 0;
-  variance.maxCoeff(&axis);
-  if (axis_ >= 0 && variance[axis_] * 1.25 >= variance[axis]) axis = axis_;
-  sort_along(axis);
-  axis_ = axis;
 
-  sorted_.resize(order_.size());
-  for (size_t i = 0; i < order_.size(); ++i) sorted_[i] = proxies_[static_cast<size_t>(order_[i])];
-  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-  for (size_t i = 0; i < sorted_.size(); ++i) {
-    const Proxy& p = sorted_[i];
-    const double end = p.box.hi[axis];
-    for (size_t j = i + 1; j < sorted_.size() && sorted_[j].box.lo[axis] <= end; ++j) {
-      const Proxy& q = sorted_[j];
-      if (q.body == p.body) continue;
-      if (q.box.lo[u] > p.box.hi[u] || p.box.lo[u] > q.box.hi[u]) continue;
-      if (q.box.lo[v] > p.box.hi[v] || p.box.lo[v] > q.box.hi[v]) continue;
-      if (!dynamic_[static_cast<size_t>(p.body)] && !dynamic_[static_cast<size_t>(q.body)]) continue;
-      if (!linked_.empty() && std::binary_search(linked_.begin(), linked_.end(), pair_key(p.body, q.body))) continue;
-      pairs_.push_back(p.body < q.body ? PartPair{p.body, p.part, q.body, q.part}
-                                       : PartPair{q.body, q.part, p.body, p.part});
+  // Each part queries the tree; a pair is reported by its lower proxy index.
+  std::array<int, 128> stack{};
+  for (int i = 0; i < static_cast<int>(proxies_.size()); ++i) {
+    const Proxy& p = proxies_[static_cast<size_t>(i)];
+    const bool p_dynamic = dynamic_[static_cast<size_t>(p.body)] != 0;
+    const size_t first_pair = pairs_.size();
+    int top = 0;
+    stack[static_cast<size_t>(top++)] = 0;
+    while (top > 0) {
+      const Node& node = nodes_[static_cast<size_t>(stack[static_cast<size_t>(--top)])];
+      if (!node.box.overlaps(p.box)) continue;
+      if (node.left >= 0) {
+        stack[static_cast<size_t>(top++)] = node.left;
+        stack[static_cast<size_t>(top++)] = node.right;
+        continue;
+      }
+      for (int k = 0; k < node.count; ++k) {
+        const int j = items_[static_cast<size_t>(node.first + k)];
+        if (j <= i) continue;
+        const Proxy& q = proxies_[static_cast<size_t>(j)];
+        if (q.body == p.body || !q.box.overlaps(p.box)) continue;
+        if (!p_dynamic && !dynamic_[static_cast<size_t>(q.body)]) continue;
+        if (!linked_.empty() && std::binary_search(linked_.begin(), linked_.end(), pair_key(p.body, q.body))) continue;
+        // Proxies are in body order and j > i, so p.body < q.body.
+        pairs_.push_back(PartPair{p.body, p.part, q.body, q.part});
+      }
     }
+    // Proxies come in (body, part) order, so sorting each one's pairs sorts all.
+    std::sort(pairs_.begin() + static_cast<std::ptrdiff_t>(first_pair), pairs_.end());
   }
-  std::sort(pairs_.begin(), pairs_.end());
   return pairs_;
 }
 

@@ -1,18 +1,22 @@
 // Broad phase (section 3.1.1: "bounding boxes for pre-sorting"): the pairs
 // of convex parts whose world bounding boxes, grown by a margin, overlap.
 //
-// Sweep and prune along the axis in which the box centres spread most: the
-// boxes are sorted by their lower bound on that axis and each is compared
-// with the boxes that start before it ends, then on the other two axes. The
-// order is kept between calls and re-sorted by insertion, which is linear
-// for the small motions of successive iterations and frames (a full sort
-// when the axis changes or insertion would be quadratic). Cost O(n + k) for
-// k overlapping pairs after the first call; O(n log n) for the first.
+// A bounding-volume tree over the parts' boxes (median splits along the
+// widest spread of box centres, up to 4 parts per leaf), queried once per
+// part: O(n log n + k) for k pairs. Between calls (the iterations of a
+// position update, then the frames) the tree keeps its topology and is only
+// refitted, bottom-up in O(n); it is rebuilt when its total surface area has
+// grown by a third over the freshly built one, or when the number of parts
+// changes. The tree's shape never affects the result, only the time.
+//
+// Sweep and prune along one axis was tried first and rejected: on a 3-D pile
+// each box's interval overlaps a whole slice of the pile, n^(2/3) boxes, so
+// 10,000 boxes took 43 ms against about 5 for the tree (docs/benchmarks.md).
 //
 // Pairs that can never be close pairs are skipped: two parts of one body,
 // two bodies that cannot move (static and animated), and two bodies linked
 // by a joint (section 3.3). The output is sorted, so it does not depend on
-// the sweep order.
+// the tree.
 #pragma once
 
 #include <compare>
@@ -36,10 +40,19 @@ struct PartPair {
 struct Aabb {
   Vec3 lo = Vec3::Zero();
   Vec3 hi = Vec3::Zero();
+
+  bool overlaps(const Aabb& o) const {
+    return lo.x() <= o.hi.x() && o.lo.x() <= hi.x() && lo.y() <= o.hi.y() && o.lo.y() <= hi.y() &&
+           lo.z() <= o.hi.z() && o.lo.z() <= hi.z();
+  }
+  double area() const {
+    const Vec3 e = hi - lo;
+    return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+  }
 };
 
-// The world bounding box of a part of a body at `pose` (exact: over the
-// vertices, or the sphere's centre ± radius).
+// The world bounding box of a part of a body at (rotation, position): exact,
+// over the vertices, or the sphere's centre ± radius.
 Aabb part_aabb(const ConvexPart& part, const Mat3& rotation, const Vec3& position);
 
 class BroadPhase {
@@ -49,20 +62,30 @@ class BroadPhase {
   // per body of `world`. The result stays valid until the next call.
   const std::vector<PartPair>& find_pairs(const World& world, std::span<const Pose> poses, double margin);
 
+  // Tree rebuilds so far (refits are the rest of the calls).
+  int rebuilds() const { return rebuilds_; }
+
  private:
   struct Proxy {
     Aabb box;
     int body = 0, part = 0;
   };
-  void sort_along(int axis);
+  struct Node {
+    Aabb box;
+    int left = -1, right = -1;  // children; -1 for a leaf
+    int first = 0, count = 0;   // a leaf's range in items_
+  };
+  int build(int begin, int end);
+  double refit();
 
-  std::vector<Proxy> proxies_;   // in body, part order
-  std::vector<int> order_;       // proxies sorted by box.lo[axis_]
-  std::vector<Proxy> sorted_;    // proxies_ in that order, contiguous for the sweep
-  std::vector<char> dynamic_;    // per body
+  std::vector<Proxy> proxies_;  // in body, part order
+  std::vector<int> items_;      // proxy indices in leaf order
+  std::vector<Node> nodes_;     // pre-order: children after their parent
+  double built_area_ = 0.0;
+  int rebuilds_ = 0;
+  std::vector<char> dynamic_;          // per body
   std::vector<std::uint64_t> linked_;  // sorted (min, max) body pairs with a joint
   std::vector<PartPair> pairs_;
-  int axis_ = -1;
 };
 
 }  // namespace oba::collision

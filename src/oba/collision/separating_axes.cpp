@@ -1,5 +1,6 @@
 #include "oba/collision/separating_axes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -35,6 +36,31 @@ bool arcs_cross(const Vec3& a, const Vec3& b, const Vec3& b_cross_a, const Vec3&
   const double cba = c.dot(b_cross_a), dba = d.dot(b_cross_a);
   const double adc = a.dot(d_cross_c), bdc = b.dot(d_cross_c);
   return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
+}
+
+struct Bounds {
+  Vec3 lo, hi;
+};
+
+Bounds bounds(const std::vector<Vec3>& points) {
+  Bounds b{points[0], points[0]};
+  for (const Vec3& p : points) {
+    b.lo = b.lo.cwiseMin(p);
+    b.hi = b.hi.cwiseMax(p);
+  }
+  return b;
+}
+
+// Indices of the edges whose boxes meet `box` grown by `reach`, in order.
+void near_edges(const std::vector<PolyhedronEdge>& edges, const std::vector<Vec3>& vertices, const Bounds& box,
+                double reach, std::vector<int>& out) {
+  out.clear();
+  const Vec3 lo = box.lo.array() - reach, hi = box.hi.array() + reach;
+  for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
+    const Vec3& p = vertices[static_cast<size_t>(edges[static_cast<size_t>(e)].a)];
+    const Vec3& q = vertices[static_cast<size_t>(edges[static_cast<size_t>(e)].b)];
+    if ((p.cwiseMax(q).array() >= lo.array()).all() && (p.cwiseMin(q).array() <= hi.array()).all()) out.push_back(e);
+  }
 }
 
 class Evaluator {
@@ -115,13 +141,23 @@ SatResult max_separation_axis(const PlacedPart& a, const PlacedPart& b, SatCache
   const int fa = static_cast<int>(scratch.normals_a.size()), fb = static_cast<int>(scratch.normals_b.size());
   for (int f = 0; f < fa; ++f) consider(0, f, 0);
   for (int f = 0; f < fb; ++f) consider(1, 0, f);
+  // Only edges near the other part can span the winning Minkowski face: the
+  // origin's nearest point on that face is b − a with a on A's edge, b on
+  // B's, |b − a| = depth ≤ D, the depth that the best axis so far allows. So
+  // an edge whose box misses the other part's box grown by D is skipped.
+  // (A valid bound prunes only axes that cannot win, so warm = cold.)
   const auto& edges_a = a.polyhedron().edges();
   const auto& edges_b = b.polyhedron().edges();
-  for (int i = 0; i < static_cast<int>(edges_a.size()); ++i) {
+  const Bounds box_a = bounds(scratch.vertices_a), box_b = bounds(scratch.vertices_b);
+  const double reach = std::max(0.0, -std::max(bound, best.separation)) +
+                       1e-9 * ((box_a.hi - box_a.lo).norm() + (box_b.hi - box_b.lo).norm());
+  near_edges(edges_a, scratch.vertices_a, box_b, reach, scratch.near_a);
+  near_edges(edges_b, scratch.vertices_b, box_a, reach, scratch.near_b);
+  for (int i : scratch.near_a) {
     const PolyhedronEdge& ea = edges_a[static_cast<size_t>(i)];
     const Vec3& na = scratch.normals_a[static_cast<size_t>(ea.left)];
     const Vec3& nb = scratch.normals_a[static_cast<size_t>(ea.right)];
-    for (int j = 0; j < static_cast<int>(edges_b.size()); ++j) {
+    for (int j : scratch.near_b) {
       const PolyhedronEdge& eb = edges_b[static_cast<size_t>(j)];
       const Vec3 nc = -scratch.normals_b[static_cast<size_t>(eb.left)];
       const Vec3 nd = -scratch.normals_b[static_cast<size_t>(eb.right)];

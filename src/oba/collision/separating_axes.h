@@ -9,9 +9,10 @@
 // arcs cross on the Gauss map. The maximum of s over these axes is minus
 // the penetration depth, exactly (no EPA tolerance, no iteration). For the
 // small polyhedra of a scene this is cheap; larger ones are pruned by the
-// Gauss-map test and by a bound: a projection loop stops as soon as its
-// partial value falls below the best axis so far, and the cache supplies
-// last query's winning axis as the first bound. The winner is chosen in a
+// Gauss-map test, by proximity (an edge farther than the depth from the other
+// part cannot span the winning face) and by a bound: a projection loop stops
+// as soon as its partial value falls below the best axis so far, and the
+// cache supplies last query's winning axis as the first bound. The winner is chosen in a
 // fixed order with strict comparisons, so warm and cold give the same axis.
 //
 // s computed along any unit direction is a valid lower bound, so rounding in
@@ -37,6 +38,7 @@ struct SatScratch {
   std::vector<Vec3> normals_a, normals_b;
   std::vector<double> offsets_a, offsets_b;
   std::vector<Vec3> arcs_a, arcs_b;  // per edge: cross product of its two face normals
+  std::vector<int> near_a, near_b;   // edges that can span the winning face
 };
 
 struct SatResult {
