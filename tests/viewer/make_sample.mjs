@@ -27,7 +27,7 @@ const bodies = [
     pose: () => ({ x: [0, 0, -0.1], q: [1, 0, 0, 0] }) },
   { name: 'red box', kind: 'dynamic', parts: [part([0.25, 0.25, 0.25])], color: [0.8, 0.1, 0.1],
     pose: (t) => ({ x: [-0.6, 0, 1.5 - 5 * t * t], q: axisAngle([0, 0, 1], 3 * t) }) },
-  { name: 'blue box', kind: 'dynamic', parts: [part([0.3, 0.2, 0.15])], color: [0.1, 0.2, 0.8],
+  { name: 'blue box, sliding', kind: 'dynamic', parts: [part([0.3, 0.2, 0.15])], color: [0.1, 0.2, 0.8],
     pose: (t) => ({ x: [0.5 + 1.2 * t, 0.4, 0.15], q: axisAngle([0, 0, 1], 2 * t) }) },
   { name: 'jack', kind: 'dynamic', parts: [part([0.4, 0.08, 0.08]), part([0.08, 0.08, 0.4])], color: [0.9, 0.7, 0.1],
     pose: (t) => ({ x: [0, -0.8, 1 + t], q: axisAngle([1, 1, 0], 4 * t) }) },
@@ -213,7 +213,7 @@ for (let f = 1; f < frames; ++f) {
   const x = samples[2][f].x;
   const [c, s] = [Math.cos(2 * f * frameTime), Math.sin(2 * f * frameTime)];
   for (const [dx, dy] of [[-0.3, -0.2], [0.3, -0.2], [0.3, 0.2], [-0.3, 0.2]]) {
-    contacts.push([f, 'floor', quote('blue box'), x[0] + c * dx - s * dy, x[1] + s * dx + c * dy, 0, 0, 0, 1].join(','));
+    contacts.push([f, 'floor', quote('blue box, sliding'), x[0] + c * dx - s * dy, x[1] + s * dx + c * dy, 0, 0, 0, 1].join(','));
   }
 }
 writeFileSync(path.join(dir, 'contacts.csv'), contacts.join('\n') + '\n');
