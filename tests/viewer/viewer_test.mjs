@@ -250,8 +250,20 @@ await check('play advances at the scene frame rate and pause stops it', async ()
   const seconds = Math.min(1.0, (0.8 * (trajectoryFrames.length - 1)) / (0.25 * frameRate));
   const t0 = Date.now();
   await page.locator('#play').click();
-  await page.waitForTimeout(seconds * 1000);
+  // While it plays, the counter and the cursor show the same frame whenever
+  // one looks (both read in one go, between two drawn frames).
+  const seen = new Set();
+  while (Date.now() - t0 < seconds * 1000) {
+    const now = await page.evaluate(() => ({
+      counter: Number(/^Frame (\d+)/.exec(document.getElementById('frame-counter').textContent)[1]),
+      cursor: Number(document.getElementById('stats-cursor').dataset.frame),
+    }));
+    assert.equal(now.cursor, now.counter, 'while playing, the stats cursor is on the counter\'s frame');
+    seen.add(now.counter);
+    await page.waitForTimeout(100);
+  }
   await page.locator('#play').click();
+  assert.ok(seen.size >= 3, `while playing, the counter showed only frames ${[...seen]}`);
   const elapsed = (Date.now() - t0) / 1000;
   assert.equal(await page.evaluate(() => window.oba.playing), false);
   const c = await counter();
