@@ -6,4 +6,5 @@ oba_add_test(io_tests
     stats_test.cpp
     triangle_mesh_test.cpp
     gltf_recorder_test.cpp
+    blender_import_test.cpp
   LIBS oba_io TinyGLTF::TinyGLTF)

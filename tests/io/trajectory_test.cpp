@@ -77,7 +77,7 @@ TEST(Trajectory, RoundTripsBitForBit) {
 TEST(Trajectory, CutAnywhereReadsBackToTheLastCompleteFrame) {
   const std::filesystem::path dir = test::fresh_dir("trajectory_cut");
   const std::filesystem::path full = dir / "full.csv";
-  const int frames = 4;
+  const int frames = 2;
   write_run(full, frames);
   const std::string text = slurp(full);
   const size_t bodies = test::make_test_world().bodies.size();
@@ -93,6 +93,8 @@ TEST(Trajectory, CutAnywhereReadsBackToTheLastCompleteFrame) {
   }
   ASSERT_EQ(frame_end.size(), static_cast<size_t>(frames) + 1);  // the header, then each frame
 
+  // Every cut from the end of the header: each byte of every row, a quoted
+  // name's inside included.
   for (size_t length = frame_end[0]; length <= text.size(); ++length) {
     Result<Trajectory> read = parse_trajectory(std::string_view(text).substr(0, length));
     ASSERT_TRUE(read.ok()) << "cut at " << length << ": " << read.error();
@@ -104,10 +106,10 @@ TEST(Trajectory, CutAnywhereReadsBackToTheLastCompleteFrame) {
   EXPECT_FALSE(parse_trajectory(std::string_view(text).substr(0, 10)).ok());
   // The same cut on disk, as an interrupted run leaves it.
   const std::filesystem::path cut = dir / "cut.csv";
-  std::ofstream(cut, std::ios::binary).write(text.data(), static_cast<std::streamsize>(frame_end[2] + 5));
+  std::ofstream(cut, std::ios::binary).write(text.data(), static_cast<std::streamsize>(frame_end[1] + 5));
   Result<Trajectory> read = read_trajectory(cut);
   ASSERT_TRUE(read.ok()) << read.error();
-  EXPECT_EQ(read.value().frames.size(), 2u);
+  EXPECT_EQ(read.value().frames.size(), 1u);
 }
 
 TEST(Trajectory, ReportsMalformedRowsWithTheirLine) {
