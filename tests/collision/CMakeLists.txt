@@ -6,4 +6,5 @@ oba_add_test(collision_tests
     critical_vertices_test.cpp
     broad_phase_test.cpp
     close_pairs_test.cpp
+    allocation_test.cpp
   LIBS oba_collision)

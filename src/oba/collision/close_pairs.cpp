@@ -9,7 +9,7 @@ PlacedPart place(const World& world, std::span<const Pose> poses, int body, int 
 
 const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world, std::span<const Pose> poses,
                                                                   double close_distance) {
-  ++stamp_;
+  ++stamp_;  // entries touched through cache() since the last call carry this stamp
   close_.clear();
   for (const PartPair& pair : broad_.find_pairs(world, poses, close_distance)) {
     Entry& entry = caches_[pair];
@@ -19,7 +19,8 @@ const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& w
     const SeparatingPlane plane = separating_plane(a, b, entry.cache, scratch_);
     if (plane.close(close_distance)) close_.push_back(ClosePair{pair, plane});
   }
-  // Pairs that left the broad phase lose their cache.
+  // Pairs neither in the broad phase nor queried since the last call lose
+  // their cache.
   std::erase_if(caches_, [this](const auto& item) { return item.second.stamp != stamp_; });
   return close_;
 }

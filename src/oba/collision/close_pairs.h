@@ -3,7 +3,8 @@
 //
 // The detector owns the per-pair caches (last simplex, last separating axis)
 // so that they survive between the iterations of a position update and
-// between frames; a cache is dropped when its pair leaves the broad phase.
+// between frames; a cache is dropped when its pair is neither in the broad
+// phase nor queried through cache() since the previous call.
 // After the first calls nothing is allocated unless new pairs appear.
 #pragma once
 
@@ -38,8 +39,14 @@ class CollisionDetector {
 
   // Scratch for the narrow-phase calls a caller makes itself.
   NarrowPhaseScratch& scratch() { return scratch_; }
-  // The cache of a pair (created cold if unknown).
-  PairCache& cache(const PartPair& pair) { return caches_[pair].cache; }
+  // The cache of a pair (created cold if unknown), for queries of pairs the
+  // caller keeps after they left the broad phase. It survives while it is
+  // used at least once between two calls of find_close_pairs.
+  PairCache& cache(const PartPair& pair) {
+    Entry& e = caches_[pair];
+    e.stamp = stamp_ + 1;
+    return e.cache;
+  }
 
  private:
   struct PairHash {

@@ -17,7 +17,10 @@
 //   n·Δx_a − (n × (c − x_a))·Δr_a + (n_x·c) δx + (n_y·c) δy − d ≤ −n·c − r,
 // and (12) for a sphere of B with q_b = c and right-hand side −n·c + r. To
 // first order |n + δx n_x + δy n_y| = 1, so this is exact to the same order
-// as (11) itself.
+// as (11) itself. Equivalently, (11) and (12) may be written for the point
+// q = c + r n (A) or c − r n (B) recomputed from the current n at every
+// iteration: since n × n = 0 and n_x·n = n_y·n = 0, every coefficient is the
+// same as for c and only the right-hand side moves by r.
 #pragma once
 
 #include <vector>
