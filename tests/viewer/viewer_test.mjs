@@ -178,6 +178,16 @@ async function expectFrame(frame) {
   return s;
 }
 
+// On the plot's own scale: hovering the cursor line, the plot's legend names
+// the frame under the mouse.
+async function expectCursorOnPlot(frame) {
+  const box = await page.locator('#stats-cursor').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  const hovered = await page.locator('.u-legend .u-series:first-child .u-value').textContent();
+  await page.mouse.move(0, 0);
+  assert.equal(Number(hovered), frame, `the plot puts frame ${hovered} under the cursor of frame ${frame}`);
+}
+
 const url = await serve(dir);
 
 await check('the folder loads without a message', async () => {
@@ -218,14 +228,16 @@ await check('scrubbing moves the frame counter and the stats cursor; two frames 
   assert.ok(b.left < a.left && a.left < c.left, `cursor at ${b.left}, ${a.left}, ${c.left} px`);
   const predicted = b.left + ((c.left - b.left) * (k - j)) / (lastFrame - j);
   assert.ok(Math.abs(predicted - a.left) < 1.5, `cursor at ${a.left} px for frame ${k}, expected ${predicted}`);
-  // And on the plot's own scale: hovering the cursor line, the plot's legend
-  // names the frame under the mouse.
   await page.locator('#scrub').fill(String(trajectoryFrames.indexOf(k)));
-  const box = await page.locator('#stats-cursor').boundingBox();
-  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-  const hovered = await page.locator('.u-legend .u-series:first-child .u-value').textContent();
-  assert.equal(Number(hovered), k, `the plot puts frame ${hovered} under the cursor of frame ${k}`);
-  await page.mouse.move(0, 0);
+  await expectCursorOnPlot(k);
+});
+
+await check('opened at a frame (?frame=K), the counter and the cursor start there', async () => {
+  const k = Math.round((firstFrame + lastFrame) * 0.6);
+  assert.equal(await open(`${url}?frame=${k}`), 'ready');
+  await expectFrame(k);
+  await expectCursorOnPlot(k);
+  assert.equal(await open(url), 'ready');
 });
 
 await check('stepping by buttons and keys', async () => {

@@ -46,6 +46,8 @@ export class StatsChart {
       series: [{ label: 'frame' }, ...present.map((s) => ({ label: s.label, stroke: s.stroke, scale: s.scale, width: 1.5 }))],
       cursor: { drag: { x: false, y: false } },
       legend: { show: true, live: true },
+      // The scales are settled only when the plot draws: place the cursor then.
+      hooks: { draw: [() => this.placeCursor()] },
     };
     this.plot = new uPlot(opts, [Array.from(frames), ...this.values], this.container);
     // The current-frame cursor: a line over the plotting area.
@@ -70,13 +72,17 @@ export class StatsChart {
     this.setFrame(this.frame);
   }
 
+  placeCursor() {
+    if (!this.cursor) return;
+    this.cursor.style.left = `${this.plot.valToPos(this.frame, 'x')}px`;
+    this.cursor.dataset.frame = String(this.frame);
+  }
+
   // Moves the cursor to scene frame `frame` and shows that frame's values.
   setFrame(frame) {
     this.frame = frame;
     if (!this.plot) return;
-    const left = this.plot.valToPos(frame, 'x');
-    this.cursor.style.left = `${left}px`;
-    this.cursor.dataset.frame = String(frame);
+    this.placeCursor();
     const row = this.frames.indexOf(frame);
     if (row < 0) {
       this.readout.textContent = `frame ${frame}: no statistics (stats.csv starts at frame ${this.frames[0]})`;
