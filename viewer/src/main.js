@@ -33,12 +33,13 @@ function message(kind, text) {
   $('messages').appendChild(div);
   api.messages.push({ kind, text });
 }
-// A failure that leaves nothing to show: said in the middle of the view.
+// A failure that leaves nothing to show: said in the middle of the view
+// (not in the banner too).
 function fatal(text) {
   const box = $('viewport-message');
   box.textContent = text;
   box.className = 'error';
-  message('error', text);
+  api.messages.push({ kind: 'error', text });
   api.state = 'error';
   api.error = text;
 }
