@@ -10,6 +10,19 @@
 namespace oba {
 namespace {
 
+// Every complete record of `text`, or the reader's error.
+Result<std::vector<csv::Record>> complete_records(std::string_view text) {
+  csv::RecordReader reader(text);
+  std::vector<csv::Record> records;
+  csv::Record record;
+  for (;;) {
+    Result<bool> more = reader.next(record);
+    if (!more) return Error{more.error()};
+    if (!more.value()) return records;
+    records.push_back(record);
+  }
+}
+
 TEST(Csv, NumbersReadBackBitForBit) {
   std::mt19937_64 rng(7);
   std::vector<double> values = {0.0, -0.0, 1.0 / 3.0, 1e-308, 5e-324, std::numeric_limits<double>::max(),
@@ -47,7 +60,7 @@ TEST(Csv, QuotedFieldsRoundTrip) {
     csv::append_field(text, fields[i]);
   }
   text += "\nnext,row\n";
-  Result<std::vector<csv::Record>> records = csv::complete_records(text);
+  Result<std::vector<csv::Record>> records = complete_records(text);
   ASSERT_TRUE(records.ok()) << records.error();
   ASSERT_EQ(records.value().size(), 2u);
   EXPECT_EQ(records.value()[0].fields, fields);
@@ -56,21 +69,21 @@ TEST(Csv, QuotedFieldsRoundTrip) {
 
 TEST(Csv, UnfinishedLastRecordIsLeftOut) {
   for (const char* text : {"a,b\nc,d", "a,b\nc,\"d", "a,b\n\"c\nd"}) {
-    Result<std::vector<csv::Record>> records = csv::complete_records(text);
+    Result<std::vector<csv::Record>> records = complete_records(text);
     ASSERT_TRUE(records.ok()) << records.error();
     ASSERT_EQ(records.value().size(), 1u) << text;
     EXPECT_EQ(records.value()[0].fields, (std::vector<std::string>{"a", "b"}));
   }
-  Result<std::vector<csv::Record>> crlf = csv::complete_records("a,b\r\n");
+  Result<std::vector<csv::Record>> crlf = complete_records("a,b\r\n");
   ASSERT_TRUE(crlf.ok());
   EXPECT_EQ(crlf.value()[0].fields, (std::vector<std::string>{"a", "b"}));
 }
 
 TEST(Csv, StrayQuotesAreErrorsWithTheirLine) {
-  Result<std::vector<csv::Record>> inside = csv::complete_records("a,b\nc\"d,e\n");
+  Result<std::vector<csv::Record>> inside = complete_records("a,b\nc\"d,e\n");
   ASSERT_FALSE(inside.ok());
   EXPECT_NE(inside.error().find("line 2"), std::string::npos) << inside.error();
-  EXPECT_FALSE(csv::complete_records("\"a\"b,c\n").ok());
+  EXPECT_FALSE(complete_records("\"a\"b,c\n").ok());
 }
 
 }  // namespace

@@ -33,26 +33,29 @@ void append_integer(std::string& out, long long value) {
   out.append(buffer.data(), end);
 }
 
-Result<std::vector<Record>> complete_records(std::string_view text) {
-  std::vector<Record> records;
-  Record current;
-  std::string field;
-  int line = 1;
-  current.line = line;
-  size_t i = 0;
-  while (i < text.size()) {
-    const char c = text[i];
+Result<bool> RecordReader::next(Record& record) {
+  size_t used = 0;  // fields of `record` filled so far
+  auto field = [&]() -> std::string& {
+    if (used == record.fields.size()) record.fields.emplace_back();
+    std::string& f = record.fields[used++];
+    f.clear();
+    return f;
+  };
+  record.line = line_;
+  int line = line_;
+  size_t i = pos_;
+  std::string* current = &field();
+  while (i < text_.size()) {
+    const char c = text_[i];
     if (c == '"') {
-      if (!field.empty()) {
-        return Error{"line " + std::to_string(line) + ": quote inside an unquoted field"};
-      }
+      if (!current->empty()) return Error{"line " + std::to_string(line) + ": quote inside an unquoted field"};
       // A quoted field runs to the next quote that is not doubled.
       ++i;
       bool closed = false;
-      while (i < text.size()) {
-        if (text[i] == '"') {
-          if (i + 1 < text.size() && text[i + 1] == '"') {
-            field.push_back('"');
+      while (i < text_.size()) {
+        if (text_[i] == '"') {
+          if (i + 1 < text_.size() && text_[i + 1] == '"') {
+            current->push_back('"');
             i += 2;
             continue;
           }
@@ -60,32 +63,32 @@ Result<std::vector<Record>> complete_records(std::string_view text) {
           closed = true;
           break;
         }
-        if (text[i] == '\n') ++line;
-        field.push_back(text[i++]);
+        if (text_[i] == '\n') ++line;
+        current->push_back(text_[i++]);
       }
       if (!closed) break;  // cut inside quotes: an unfinished record
-      if (i < text.size() && text[i] != ',' && text[i] != '\n' && text[i] != '\r') {
+      if (i < text_.size() && text_[i] != ',' && text_[i] != '\n' && text_[i] != '\r') {
         return Error{"line " + std::to_string(line) + ": text after a closing quote"};
       }
       continue;
     }
     if (c == ',') {
-      current.fields.push_back(std::move(field));
-      field.clear();
+      current = &field();
     } else if (c == '\n') {
-      current.fields.push_back(std::move(field));
-      field.clear();
-      records.push_back(std::move(current));
-      current = Record{};
-      current.line = ++line;
-    } else if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') {
+      record.fields.resize(used);
+      pos_ = i + 1;
+      line_ = line + 1;
+      return true;
+    } else if (c == '\r' && i + 1 < text_.size() && text_[i + 1] == '\n') {
       // CRLF, as a spreadsheet may save the file: the CR belongs to the line end.
     } else {
-      field.push_back(c);
+      current->push_back(c);
     }
     ++i;
   }
-  return records;
+  // The end of the text, or an unfinished record: nothing more to read.
+  pos_ = text_.size();
+  return false;
 }
 
 Result<double> parse_number(std::string_view field) {

@@ -24,10 +24,24 @@ struct Record {
   int line = 0;
 };
 
-// The complete records of `text`: those ending in a line feed outside
-// quotes. An unfinished last record (a run stopped mid-write) is left out.
-// Fails on a stray quote inside an unquoted field or text after a closing quote.
-Result<std::vector<Record>> complete_records(std::string_view text);
+// Reads the complete records of a text one at a time: those ending in a line
+// feed outside quotes. An unfinished last record (a run stopped mid-write) is
+// never returned. Each record reuses the storage of the one before, so a
+// file of millions of fields costs no allocation per field.
+class RecordReader {
+ public:
+  explicit RecordReader(std::string_view text) : text_(text) {}
+
+  // Reads the next complete record into `record`: true when there was one,
+  // false at the end of the text or at an unfinished last record. Fails on
+  // a stray quote inside an unquoted field or text after a closing quote.
+  Result<bool> next(Record& record);
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  int line_ = 1;
+};
 
 // The exact double of a field written by append_number (or any decimal);
 // fails on anything else, trailing characters included.

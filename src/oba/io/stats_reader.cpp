@@ -20,30 +20,31 @@ Result<StatsTable> read_stats(const std::filesystem::path& path) {
 }
 
 Result<StatsTable> parse_stats(std::string_view text) {
-  Result<std::vector<csv::Record>> records = csv::complete_records(text);
-  if (!records) return Error{records.error()};
-  std::vector<csv::Record>& rows = records.value();
-  if (rows.empty()) return Error{"no header line"};
+  csv::RecordReader reader(text);
+  csv::Record row;
+  Result<bool> more = reader.next(row);
+  if (!more) return Error{more.error()};
+  if (!more.value()) return Error{"no header line"};
 
   StatsTable table;
-  table.columns = std::move(rows[0].fields);
-  table.rows.reserve(rows.size() - 1);
-  for (size_t r = 1; r < rows.size(); ++r) {
-    const csv::Record& row = rows[r];
-    const std::string at = "line " + std::to_string(row.line) + ": ";
+  table.columns = row.fields;
+  for (;;) {
+    more = reader.next(row);
+    if (!more) return Error{more.error()};
+    if (!more.value()) return table;
+    auto at = [&row]() { return "line " + std::to_string(row.line) + ": "; };
     if (row.fields.size() != table.columns.size()) {
-      return Error{at + std::to_string(row.fields.size()) + " fields, expected " +
+      return Error{at() + std::to_string(row.fields.size()) + " fields, expected " +
                    std::to_string(table.columns.size())};
     }
     std::vector<double> values(row.fields.size());
     for (size_t c = 0; c < row.fields.size(); ++c) {
       Result<double> v = csv::parse_number(row.fields[c]);
-      if (!v) return Error{at + "column " + table.columns[c] + ": " + v.error()};
+      if (!v) return Error{at() + "column " + table.columns[c] + ": " + v.error()};
       values[c] = v.value();
     }
     table.rows.push_back(std::move(values));
   }
-  return table;
 }
 
 }  // namespace oba

@@ -63,63 +63,71 @@ Result<Trajectory> read_trajectory(const std::filesystem::path& path) {
 }
 
 Result<Trajectory> parse_trajectory(std::string_view text) {
-  Result<std::vector<csv::Record>> records = csv::complete_records(text);
-  if (!records) return Error{records.error()};
-  const std::vector<csv::Record>& rows = records.value();
-  if (rows.size() < 2) return Error{"no trajectory header (the file ends before its second line)"};
+  csv::RecordReader reader(text);
+  csv::Record row;
+  auto next_row = [&]() -> Result<bool> { return reader.next(row); };
 
-  Result<size_t> body_count = parse_magic(rows[0]);
+  Result<bool> more = next_row();
+  if (!more) return Error{more.error()};
+  if (!more.value()) return Error{"no trajectory header (the file ends before its first line)"};
+  Result<size_t> body_count = parse_magic(row);
   if (!body_count) return Error{body_count.error()};
   const size_t n = body_count.value();
-  if (rows[1].fields.size() != kTrajectoryColumns.size() ||
-      !std::equal(kTrajectoryColumns.begin(), kTrajectoryColumns.end(), rows[1].fields.begin())) {
+  more = next_row();
+  if (!more) return Error{more.error()};
+  if (!more.value()) return Error{"no column names (the file ends before its second line)"};
+  if (row.fields.size() != kTrajectoryColumns.size() ||
+      !std::equal(kTrajectoryColumns.begin(), kTrajectoryColumns.end(), row.fields.begin())) {
     return Error{"line 2: the column names are not those of version " + std::to_string(kTrajectoryVersion)};
   }
 
   Trajectory trajectory;
   trajectory.names.resize(n);
   if (n == 0) return trajectory;
-  // Rows come in groups of n, one group per frame, bodies in order.
-  for (size_t first = 2; first < rows.size(); first += n) {
-    if (rows.size() - first < n) break;  // the last frame was cut short
-    TrajectoryFrame frame;
-    frame.bodies.reserve(n);
-    for (size_t i = 0; i < n; ++i) {
-      const csv::Record& row = rows[first + i];
-      const std::string at = "line " + std::to_string(row.line) + ": ";
-      if (row.fields.size() != kTrajectoryColumns.size()) {
-        return Error{at + std::to_string(row.fields.size()) + " fields, expected " +
-                     std::to_string(kTrajectoryColumns.size())};
-      }
-      Result<int> frame_index = parse_index(row.fields[0]);
-      Result<double> time = csv::parse_number(row.fields[1]);
-      Result<int> body = parse_index(row.fields[2]);
-      if (!frame_index) return Error{at + "frame: " + frame_index.error()};
-      if (!time) return Error{at + "time: " + time.error()};
-      if (!body) return Error{at + "body: " + body.error()};
-      if (i == 0) {
-        frame.frame = frame_index.value();
-        frame.time = time.value();
-      } else if (frame_index.value() != frame.frame) {
-        return Error{at + "frame " + row.fields[0] + " starts before frame " + std::to_string(frame.frame) +
-                     " has all its " + std::to_string(n) + " bodies"};
-      }
-      if (body.value() != static_cast<int>(i)) {
-        return Error{at + "body " + row.fields[2] + " where body " + std::to_string(i) + " was expected"};
-      }
-      if (trajectory.frames.empty()) {
-        trajectory.names[i] = row.fields[3];
-      } else if (row.fields[3] != trajectory.names[i]) {
-        return Error{at + "body " + std::to_string(i) + " is called '" + row.fields[3] + "', earlier '" +
-                     trajectory.names[i] + "'"};
-      }
-      Result<BodySample> sample = parse_sample(row);
-      if (!sample) return Error{at + sample.error()};
-      frame.bodies.push_back(sample.value());
+  // Rows come in groups of n, one group per frame, bodies in order; a last
+  // group cut short by an interrupted run is dropped.
+  TrajectoryFrame frame;
+  for (;;) {
+    more = next_row();
+    if (!more) return Error{more.error()};
+    if (!more.value()) return trajectory;
+    const size_t i = frame.bodies.size();
+    auto at = [&row]() { return "line " + std::to_string(row.line) + ": "; };
+    if (row.fields.size() != kTrajectoryColumns.size()) {
+      return Error{at() + std::to_string(row.fields.size()) + " fields, expected " +
+                   std::to_string(kTrajectoryColumns.size())};
     }
-    trajectory.frames.push_back(std::move(frame));
+    Result<int> frame_index = parse_index(row.fields[0]);
+    Result<double> time = csv::parse_number(row.fields[1]);
+    Result<int> body = parse_index(row.fields[2]);
+    if (!frame_index) return Error{at() + "frame: " + frame_index.error()};
+    if (!time) return Error{at() + "time: " + time.error()};
+    if (!body) return Error{at() + "body: " + body.error()};
+    if (i == 0) {
+      frame.frame = frame_index.value();
+      frame.time = time.value();
+    } else if (frame_index.value() != frame.frame) {
+      return Error{at() + "frame " + row.fields[0] + " starts before frame " + std::to_string(frame.frame) +
+                   " has all its " + std::to_string(n) + " bodies"};
+    }
+    if (body.value() != static_cast<int>(i)) {
+      return Error{at() + "body " + row.fields[2] + " where body " + std::to_string(i) + " was expected"};
+    }
+    if (trajectory.frames.empty()) {
+      trajectory.names[i] = row.fields[3];
+    } else if (row.fields[3] != trajectory.names[i]) {
+      return Error{at() + "body " + std::to_string(i) + " is called '" + row.fields[3] + "', earlier '" +
+                   trajectory.names[i] + "'"};
+    }
+    Result<BodySample> sample = parse_sample(row);
+    if (!sample) return Error{at() + sample.error()};
+    frame.bodies.push_back(sample.value());
+    if (frame.bodies.size() == n) {
+      trajectory.frames.push_back(std::move(frame));
+      frame = TrajectoryFrame{};
+      frame.bodies.reserve(n);
+    }
   }
-  return trajectory;
 }
 
 }  // namespace oba
