@@ -223,6 +223,30 @@ TEST(SceneErrors, OverlappingCompoundPartsAreBounded) {
   EXPECT_THAT(load_error(s), HasSubstr("t.json:/shapes/0: its parts overlap too much"));
 }
 
+TEST(SceneErrors, BodiesOverlappingAtTheStart) {
+  json s = minimal_scene();
+  s["bodies"][2]["position"] = {0.1, 0, 1.5};  // 0.5 m into a
+  EXPECT_EQ(load_error(s),
+            "t.json:/bodies/1: body 'a' overlaps body 'b' (/bodies/2) by 0.5 m at the start (parts 0 and 0)");
+  // Resting on the floor, or touching each other, is contact, not overlap.
+  s["bodies"][1]["position"] = {0, 0, 0.5};
+  s["bodies"][2]["position"] = {0, 0, 1.5};
+  EXPECT_EQ(load_error(s), "OK");
+  // Static bodies may overlap each other: they never collide.
+  s["bodies"].push_back({{"name", "block"}, {"kind", "static"}, {"shape", "slab"}, {"material", "wood"},
+                         {"position", {0, 0, -1}}});
+  EXPECT_EQ(load_error(s), "OK");
+}
+
+TEST(SceneErrors, CoordinatesBeyondAThousandKilometres) {
+  json s = minimal_scene();
+  s["bodies"][1]["position"] = {0, 0, 2e6};
+  s["bodies"][2]["array"] = {{"count", {1, 1, 3}}, {"spacing", {0, 0, 6e5}}};
+  const std::string e = load_error(s);
+  EXPECT_THAT(e, HasSubstr("t.json:/bodies/1/position/2: must lie within ±1000000 m, got 2000000"));
+  EXPECT_THAT(e, HasSubstr("t.json:/bodies/2/array: copy b[2] would lie beyond ±1e6 m"));
+}
+
 TEST(SceneErrors, FileThatDoesNotExist) {
   Result<World> w = load_scene_file(test::kDataDir + "/missing_scene.json");
   ASSERT_FALSE(w.ok());

@@ -71,6 +71,7 @@ TEST(SceneWorld, DefaultsAreThePapers) {
 TEST(SceneWorld, BoxMassAndMomenta) {
   json s = test::minimal_scene();
   s["shapes"][0]["half_extents"] = {0.5, 1.0, 1.5};  // 1 x 2 x 3 m
+  s["bodies"][1]["position"] = {0, 4, 3};
   s["bodies"][1]["velocity"] = {1, 2, 3};
   s["bodies"][1]["angular_velocity"] = {0.5, -1, 2};
   s["bodies"][1]["orientation"] = {{"axis", {1, 1, 0}}, {"degrees", 40}};
@@ -84,7 +85,7 @@ TEST(SceneWorld, BoxMassAndMomenta) {
   const Vec3 inertia = m / 12.0 * Vec3(4 + 9, 1 + 9, 1 + 4);
   EXPECT_LT((a.inertia.diagonal() - inertia).norm(), 1e-9 * m);
   EXPECT_NEAR(a.inertia(0, 1), 0.0, 1e-9 * m);
-  EXPECT_EQ(a.x, Vec3(0, 0, 1));  // a box's centre of mass is its centre
+  EXPECT_EQ(a.x, Vec3(0, 4, 3));  // a box's centre of mass is its centre
   const Quat expected(Eigen::AngleAxisd(40 * std::numbers::pi / 180, Vec3(1, 1, 0).normalized()));
   EXPECT_LT(a.q.angularDistance(expected), 1e-12);
   EXPECT_LT((a.p - m * Vec3(1, 2, 3)).norm(), 1e-9 * m);

@@ -4,5 +4,6 @@ add_library(oba_scene STATIC
   field_reader.cpp
   obj_file.cpp
   shape_reader.cpp
+  overlap_validation.cpp
   scene_loader.cpp)
-target_link_libraries(oba_scene PUBLIC oba_world nlohmann_json::nlohmann_json)
+target_link_libraries(oba_scene PUBLIC oba_world nlohmann_json::nlohmann_json PRIVATE oba_collision)

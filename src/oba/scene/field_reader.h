@@ -26,11 +26,12 @@ enum class Range {
   kNonNegative,  // >= 0
   kUnit,         // in [0, 1]
   kLength,       // in (0, kMaxLength]: a size of a shape
-  kCoordinate,   // in [-kMaxLength, kMaxLength]: a point of a shape
+  kCoordinate,   // in [-kMaxLength, kMaxLength]: a point of a shape or of the world
 };
 
-// Shapes larger than a thousand kilometres are typos, and bounding them keeps
-// Qhull's products far from overflow.
+// Shapes larger than a thousand kilometres, or a thousand kilometres away,
+// are typos; bounding them keeps Qhull's and the collision tests' products
+// far from overflow, and leaves 1e-10 m of double precision everywhere.
 inline constexpr double kMaxLength = 1e6;
 
 // A short description of a value for messages: numbers and short strings

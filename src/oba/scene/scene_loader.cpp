@@ -12,6 +12,7 @@
 #include "oba/scene/diagnostics.h"
 #include "oba/scene/field_reader.h"
 #include "oba/scene/json_document.h"
+#include "oba/scene/overlap_validation.h"
 #include "oba/scene/shape_reader.h"
 
 namespace oba {
@@ -132,6 +133,8 @@ class SceneReader {
     }
     for_each(r, "joints", false, [&](const Json& v, const std::string& p) { read_joint(v, p); });
     for_each(r, "events", false, [&](const Json& v, const std::string& p) { read_event(v, p); });
+    // Only a world that is otherwise valid is worth the collision check.
+    if (d_.empty()) scene::validate_world_overlaps(world_, body_pointers_, d_);
     if (!d_.empty()) return std::nullopt;
     return std::move(world_);
   }
@@ -216,7 +219,7 @@ class SceneReader {
         const ObjectReader k((*keys)[i], child_pointer(r.pointer("keyframes"), i), d_,
                              {"time", "position", "orientation"});
         const std::optional<double> time = k.number("time", Range::kAny);
-        const std::optional<Vec3> position = k.vec3("position", Range::kAny);
+        const std::optional<Vec3> position = k.vec3("position", Range::kCoordinate);
         const Quat orientation = k.orientation_or("orientation", Quat::Identity());
         if (!time || !position) continue;
         if (!path.keys.empty() && !(*time > path.keys.back().time)) {
@@ -247,7 +250,7 @@ class SceneReader {
     const std::optional<int> shape = lookup(r, "shape", shapes_);
     const std::optional<int> material = lookup(r, "material", materials_);
     b.color = r.vec3_or("color", b.color, Range::kUnit);
-    b.pose.position = r.vec3_or("position", Vec3::Zero(), Range::kAny);
+    b.pose.position = r.vec3_or("position", Vec3::Zero(), Range::kCoordinate);
     b.pose.orientation = r.orientation_or("orientation", Quat::Identity());
     b.velocity = r.vec3_or("velocity", Vec3::Zero(), Range::kAny);
     b.angular_velocity = r.vec3_or("angular_velocity", Vec3::Zero(), Range::kAny);
@@ -318,7 +321,7 @@ class SceneReader {
         }
       }
     }
-    if (const std::optional<Vec3> spacing = a.vec3("spacing", Range::kAny)) b.spacing = *spacing;
+    if (const std::optional<Vec3> spacing = a.vec3("spacing", Range::kCoordinate)) b.spacing = *spacing;
     if (const Json* jitter = a.get("jitter")) {
       const ObjectReader j(*jitter, a.pointer("jitter"), d_, {"position", "degrees", "seed"});
       b.jitter_position = j.number_or("position", 0.0, Range::kNonNegative);
@@ -355,6 +358,10 @@ class SceneReader {
             pose.position += b.jitter_position * offset;
             pose.orientation = (Quat(Eigen::AngleAxisd(angle, axis)) * pose.orientation).normalized();
           }
+          if (pose.position.cwiseAbs().maxCoeff() > scene::kMaxLength) {
+            d_.error(child_pointer(pointer, "array"), "copy " + body.name + " would lie beyond ±1e6 m");
+            return;
+          }
           place(body, pose, com, b);
           const int index = static_cast<int>(world_.bodies.size());
           if (!check_mass(body, pointer)) {
@@ -363,6 +370,7 @@ class SceneReader {
           }
           bodies_.define(body.name, index, pointer, d_);
           world_.bodies.push_back(std::move(body));
+          body_pointers_.push_back(pointer);
         }
       }
     }
@@ -412,7 +420,7 @@ class SceneReader {
 
   void read_joint(const Json& value, const std::string& pointer) {
     const ObjectReader r(value, pointer, d_, {"bodies", "point"});
-    const std::optional<Vec3> point = r.vec3("point", Range::kAny);
+    const std::optional<Vec3> point = r.vec3("point", Range::kCoordinate);
     const Json* list = r.get("bodies", true);
     if (list == nullptr) return;
     if (!list->is_array() || list->empty() || list->size() > 2) {
@@ -453,7 +461,7 @@ class SceneReader {
     const std::optional<int> type = r.choice("type", {"blast"}, true);
     BlastEvent e;
     const std::optional<int> frame = r.integer("frame", 0, INT_MAX);
-    const std::optional<Vec3> center = r.vec3("center", Range::kAny);
+    const std::optional<Vec3> center = r.vec3("center", Range::kCoordinate);
     const std::optional<double> radius = r.number("radius", Range::kPositive);
     const std::optional<double> impulse = r.number("impulse", Range::kNonNegative);
     if (!type || !frame || !center || !radius || !impulse) return;
@@ -469,6 +477,7 @@ class SceneReader {
   World world_;
   NameTable materials_{"material"}, shapes_{"shape"}, paths_{"path"}, bodies_{"body"};
   std::vector<ScenePath> scene_paths_;
+  std::vector<std::string> body_pointers_;  // of each body's "bodies" entry
 };
 
 }  // namespace
