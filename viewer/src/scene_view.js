@@ -145,14 +145,21 @@ export class SceneView {
     this.mixer.update(0);
   }
 
-  // Camera, grid and shadow box sized to the bodies at the first and last frames.
+  // The bodies' bounding box at key k.
+  boundsAt(k) {
+    this.setPose(k);
+    this.model.updateMatrixWorld(true);
+    return new THREE.Box3().expandByObject(this.model);
+  }
+
+  // Camera, grid and shadow box sized to the bodies at the first and last
+  // frames, or at the first alone when the last is much larger (bodies flung
+  // far away): the scene as set up should not shrink to a few pixels.
   frameCamera() {
-    const box = new THREE.Box3();
-    for (const k of [0, this.keyTimes.length - 1]) {
-      this.setPose(k);
-      this.model.updateMatrixWorld(true);
-      box.expandByObject(this.model);
-    }
+    const first = this.boundsAt(0);
+    const both = first.clone().union(this.boundsAt(this.keyTimes.length - 1));
+    const radius0 = first.getSize(new THREE.Vector3()).length();
+    const box = both.getSize(new THREE.Vector3()).length() <= 2 * radius0 ? both : first;
     this.setPose(this.frameIndex);
     const size = box.getSize(new THREE.Vector3());
     const center = box.getCenter(new THREE.Vector3());
