@@ -54,6 +54,8 @@ function csvRows(file) {
 }
 const gltf = readGlbJson(path.join(dir, 'animation.glb'));
 const trajectoryFrames = [...new Set(csvRows(path.join(dir, 'trajectory.csv')).map((r) => Number(r.frame)))];
+// csvRows keeps a quoted name's quotes: the name as the file means it.
+const unquote = (f) => (f.startsWith('"') ? f.slice(1, -1).replace(/""/g, '"') : f);
 const firstFrame = Math.min(...trajectoryFrames);
 const lastFrame = Math.max(...trajectoryFrames);
 const hasContacts = existsSync(path.join(dir, 'contacts.csv'));
@@ -61,6 +63,7 @@ const contactsPerFrame = new Map();
 for (const r of hasContacts ? csvRows(path.join(dir, 'contacts.csv')) : []) {
   contactsPerFrame.set(Number(r.frame), (contactsPerFrame.get(Number(r.frame)) ?? 0) + 1);
 }
+const trajectoryRows = csvRows(path.join(dir, 'trajectory.csv'));
 const statsFrames = csvRows(path.join(dir, 'stats.csv')).map((r) => Number(r.frame));
 const frameRate = Number(gltf.asset?.extras?.frame_rate);
 
@@ -152,6 +155,43 @@ async function analyse(png) {
     return { unlikeModal: 1 - modal / (d.length / 4), colours: counts.size, hues, thumb };
   }, png.toString('base64'));
 }
+// A pixel of hue `h` (within 15°) well inside a region of that hue (its
+// neighbours 3 pixels away have it too: not an antialiased edge), the one
+// nearest to the centroid of all such pixels, in the image's coordinates.
+async function pixelOfHue(png, h) {
+  return page.evaluate(async ({ b64, h }) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const hits = [];
+    const isHit = new Uint8Array(c.width * c.height);
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, gg, b] = [d[i], d[i + 1], d[i + 2]];
+      const max = Math.max(r, gg, b);
+      const min = Math.min(r, gg, b);
+      if (max - min <= 60) continue;
+      let x = max === r ? (gg - b) / (max - min) : max === gg ? 2 + (b - r) / (max - min) : 4 + (r - gg) / (max - min);
+      x = (x * 60 + 360) % 360;
+      if (Math.min(Math.abs(x - h), 360 - Math.abs(x - h)) < 15) {
+        hits.push([(i / 4) % c.width, Math.floor(i / 4 / c.width)]);
+        isHit[i / 4] = 1;
+      }
+    }
+    const inside = ([x, y]) => [[-3, 0], [3, 0], [0, -3], [0, 3]].every(([dx, dy]) =>
+      x + dx >= 0 && x + dx < c.width && y + dy >= 0 && y + dy < c.height && isHit[(y + dy) * c.width + x + dx]);
+    const interior = hits.filter(inside);
+    if (interior.length === 0) return null;
+    const cx = hits.reduce((a, p) => a + p[0], 0) / hits.length;
+    const cy = hits.reduce((a, p) => a + p[1], 0) / hits.length;
+    return interior.reduce((best, p) => (Math.hypot(p[0] - cx, p[1] - cy) < Math.hypot(best[0] - cx, best[1] - cy) ? p : best));
+  }, { b64: png.toString('base64'), h });
+}
 const viewportShot = () => page.locator('#viewport').screenshot();
 const thumbDifference = (a, b) => a.thumb.filter((v, i) => Math.abs(v - b.thumb[i]) > 8).length / a.thumb.length;
 
@@ -210,6 +250,34 @@ await check('the scene renders: not blank, with the bodies\' colours', async () 
     const near = first.hues.filter((x) => Math.min(Math.abs(x - h), 360 - Math.abs(x - h)) < 20).length;
     assert.ok(near > 30, `a body of hue ${h.toFixed(0)}° shows on ${near} pixels only`);
   }
+});
+
+await check('hovering a body names it and gives its position at the frame', async () => {
+  // The bodies drawn in the first saturated colour, from the .glb.
+  const m = (gltf.materials ?? []).findIndex((mat) => {
+    const [r, g, b] = mat.pbrMetallicRoughness?.baseColorFactor ?? [1, 1, 1];
+    return Math.max(r, g, b) - Math.min(r, g, b) > 0.4;
+  });
+  assert.ok(m >= 0, 'no saturated body colour to look for');
+  const [r, g, b] = gltf.materials[m].pbrMetallicRoughness.baseColorFactor;
+  const names = gltf.nodes.filter((n) => n.mesh !== undefined && gltf.meshes[n.mesh].primitives.some((p) => p.material === m))
+    .map((n) => n.name);
+  const at = await pixelOfHue(await viewportShot(), hue(r, g, b));
+  assert.ok(at, `no pixel of the colour of ${names.join(', ')}`);
+  const box = await page.locator('#viewport').boundingBox();
+  await page.mouse.move(box.x + at[0], box.y + at[1]);
+  const label = page.locator('#body-label');
+  assert.ok(await label.isVisible(), 'no label under the mouse');
+  const text = await label.textContent();
+  const match = /^(.*)  \((-?[\d.]+), (-?[\d.]+), (-?[\d.]+)\) m$/.exec(text);
+  assert.ok(match, `label "${text}"`);
+  assert.ok(names.includes(match[1]), `the label names ${match[1]}, the colour is that of ${names.join(', ')}`);
+  const row = trajectoryRows.find((t) => Number(t.frame) === firstFrame && unquote(t.name) === match[1]);
+  for (const [k, c] of ['x', 'y', 'z'].entries()) {
+    assert.ok(Math.abs(Number(match[2 + k]) - Number(row[c])) <= 0.0015, `${c} = ${match[2 + k]} on the label, ${row[c]} in the trajectory`);
+  }
+  await page.mouse.move(box.x + 2, box.y + 2);
+  assert.ok(!(await label.isVisible()) || !(await label.textContent()).startsWith(match[1]), 'the label stays off the body');
 });
 
 await check('scrubbing moves the frame counter and the stats cursor; two frames differ', async () => {

@@ -75,7 +75,33 @@ function showIndex(index) {
   $('frame-counter').textContent = `Frame ${frame} / ${last}`;
   $('time-counter').textContent = view.frameRate > 0 ? `${(frame / view.frameRate).toFixed(3)} s` : '';
   chart.setFrame(frame);
+  updateBodyLabel();
 }
+
+// The name and position of the body under the mouse, kept up to date as
+// the frames change beneath a resting pointer.
+let pointer = null;
+function updateBodyLabel() {
+  const label = $('body-label');
+  const body = pointer && view ? view.bodyAt(pointer.x, pointer.y) : null;
+  if (!body) {
+    label.classList.add('hidden');
+    return;
+  }
+  const box = $('viewport').getBoundingClientRect();
+  label.textContent = `${body.name}  (${body.x.map((c) => c.toFixed(3)).join(', ')}) m`;
+  label.style.left = `${pointer.x - box.left + 14}px`;
+  label.style.top = `${pointer.y - box.top + 14}px`;
+  label.classList.remove('hidden');
+}
+$('viewport').addEventListener('pointermove', (e) => {
+  pointer = { x: e.clientX, y: e.clientY };
+  updateBodyLabel();
+});
+$('viewport').addEventListener('pointerleave', () => {
+  pointer = null;
+  updateBodyLabel();
+});
 
 api.setFrame = (frame) => {
   const index = view ? view.frameNumbers.indexOf(frame) : -1;

@@ -265,6 +265,24 @@ export class SceneView {
     this.contacts.shown = rows.length;
   }
 
+  // The body under a point of the canvas (client pixel coordinates), or null:
+  // { name, x: [x, y, z] } with x its position in scene coordinates.
+  bodyAt(clientX, clientY) {
+    if (!this.model) return null;
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    this.raycaster ??= new THREE.Raycaster();
+    this.raycaster.setFromCamera(ndc, this.camera);
+    const hit = this.raycaster.intersectObject(this.model, true)[0];
+    if (!hit) return null;
+    // A body is a node at the root of the glTF scene (docs/outputs.md).
+    let node = hit.object;
+    while (node.parent && node.parent !== this.model) node = node.parent;
+    const p = node.getWorldPosition(new THREE.Vector3());
+    // Back from three.js's y-up to the scene's z-up: (x, y, z) -> (x, -z, y).
+    return { name: node.userData.name ?? node.name, x: [p.x, -p.z, p.y] };
+  }
+
   render() {
     this.renderer.render(this.scene, this.camera);
   }
