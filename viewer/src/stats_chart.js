@@ -90,7 +90,8 @@ export class StatsChart {
     }
     const parts = this.series.map((s, i) => {
       const v = this.values[i][row];
-      return `${s.label} ${s.scale === 'ms' ? v.toFixed(2) : v}`;
+      // Milliseconds to 3 significant digits: a small scene's frame takes microseconds.
+      return `${s.label} ${s.scale === 'ms' ? Number(v.toPrecision(3)) : v}`;
     });
     this.readout.textContent = `frame ${frame}: ${parts.join(', ')}`;
   }
