@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "oba/io/trajectory_reader.h"
@@ -52,6 +53,7 @@ TEST(Trajectory, RoundTripsBitForBit) {
   ASSERT_TRUE(read.ok()) << read.error();
   const Trajectory& t = read.value();
   ASSERT_EQ(t.frames.size(), worlds.size());
+  ASSERT_EQ(t.body_count, worlds[0].bodies.size());
   ASSERT_EQ(t.names.size(), worlds[0].bodies.size());
   for (size_t i = 0; i < t.names.size(); ++i) EXPECT_EQ(t.names[i], worlds[0].bodies[i].name);
   for (size_t f = 0; f < worlds.size(); ++f) {
@@ -101,6 +103,8 @@ TEST(Trajectory, CutAnywhereReadsBackToTheLastCompleteFrame) {
     const size_t complete = static_cast<size_t>(std::upper_bound(frame_end.begin(), frame_end.end(), length) -
                                                 frame_end.begin()) - 1;
     ASSERT_EQ(read.value().frames.size(), complete) << "cut at " << length;
+    EXPECT_EQ(read.value().body_count, bodies);
+    EXPECT_EQ(read.value().names.size(), complete > 0 ? bodies : 0) << "cut at " << length;
   }
   // Cut inside the header, the file is not a trajectory yet.
   EXPECT_FALSE(parse_trajectory(std::string_view(text).substr(0, 10)).ok());
@@ -145,6 +149,51 @@ TEST(Trajectory, ReportsMalformedRowsWithTheirLine) {
   EXPECT_NE(error_of(short_frame).find("starts before frame 0"), std::string::npos) << error_of(short_frame);
 
   EXPECT_FALSE(read_trajectory(dir / "missing.csv").ok());
+
+  // A header claiming more bodies than any memory holds: the reader must not
+  // make room for them up front. Followed by two frames of 6 bodies, it is
+  // wrong; followed by nothing, it is a run that has not finished a frame.
+  std::string huge = text;
+  huge.replace(huge.find("bodies=") + 7, std::to_string(bodies).size(), "999999999999");
+  const Result<Trajectory> claimed = parse_trajectory(huge);
+  ASSERT_FALSE(claimed.ok());
+  EXPECT_NE(claimed.error().find("999999999999 bodies"), std::string::npos) << claimed.error();
+  const Result<Trajectory> header_only = parse_trajectory(huge.substr(0, huge.find('\n', huge.find('\n') + 1) + 1));
+  ASSERT_TRUE(header_only.ok()) << header_only.error();
+  EXPECT_TRUE(header_only.value().frames.empty());
+  EXPECT_EQ(header_only.value().body_count, 999999999999u);
+}
+
+TEST(Trajectory, MutatedFilesNeverCrashTheReader) {
+  // Resuming reads a file the user may have edited: any bytes must give a
+  // trajectory or an error, never a crash (ASan and UBSan watch in CI).
+  const std::filesystem::path path = test::fresh_dir("trajectory_fuzz") / "t.csv";
+  write_run(path, 2);
+  const std::string text = slurp(path);
+  std::mt19937 rng(11);
+  const std::string alphabet = "0123456789,\"\n\r.-e#xnai ";
+  int accepted = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string mutated = text;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const size_t at = rng() % mutated.size();
+      switch (rng() % 3) {
+        case 0: mutated[at] = alphabet[rng() % alphabet.size()]; break;
+        case 1: mutated.erase(at, 1 + rng() % 8); break;
+        default: mutated.insert(at, 1, alphabet[rng() % alphabet.size()]); break;
+      }
+      if (mutated.empty()) mutated = "\n";
+    }
+    const Result<Trajectory> read = parse_trajectory(mutated);
+    if (read.ok()) {
+      ++accepted;
+      for (const TrajectoryFrame& f : read.value().frames) ASSERT_EQ(f.bodies.size(), read.value().body_count);
+    }
+  }
+  // Some mutations only change a digit and still read; most break something.
+  EXPECT_GT(accepted, 0);
+  EXPECT_LT(accepted, 3000);
 }
 
 TEST(Trajectory, RejectsAWorldWithOtherBodies) {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,7 +46,8 @@ struct TrajectoryFrame {
 };
 
 struct Trajectory {
-  std::vector<std::string> names;  // one per body
+  size_t body_count = 0;           // from the first line
+  std::vector<std::string> names;  // one per body; empty while no frame is complete
   std::vector<TrajectoryFrame> frames;
 };
 

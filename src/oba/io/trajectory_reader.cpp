@@ -82,15 +82,19 @@ Result<Trajectory> parse_trajectory(std::string_view text) {
   }
 
   Trajectory trajectory;
-  trajectory.names.resize(n);
+  trajectory.body_count = n;
   if (n == 0) return trajectory;
   // Rows come in groups of n, one group per frame, bodies in order; a last
-  // group cut short by an interrupted run is dropped.
+  // group cut short by an interrupted run is dropped. Nothing is sized by n
+  // before its rows are there: a damaged header may claim any count.
   TrajectoryFrame frame;
   for (;;) {
     more = next_row();
     if (!more) return Error{more.error()};
-    if (!more.value()) return trajectory;
+    if (!more.value()) {
+      if (trajectory.frames.empty()) trajectory.names.clear();  // those of a cut first frame
+      return trajectory;
+    }
     const size_t i = frame.bodies.size();
     auto at = [&row]() { return "line " + std::to_string(row.line) + ": "; };
     if (row.fields.size() != kTrajectoryColumns.size()) {
@@ -114,7 +118,7 @@ Result<Trajectory> parse_trajectory(std::string_view text) {
       return Error{at() + "body " + row.fields[2] + " where body " + std::to_string(i) + " was expected"};
     }
     if (trajectory.frames.empty()) {
-      trajectory.names[i] = row.fields[3];
+      trajectory.names.push_back(row.fields[3]);
     } else if (row.fields[3] != trajectory.names[i]) {
       return Error{at() + "body " + std::to_string(i) + " is called '" + row.fields[3] + "', earlier '" +
                    trajectory.names[i] + "'"};
@@ -125,7 +129,7 @@ Result<Trajectory> parse_trajectory(std::string_view text) {
     if (frame.bodies.size() == n) {
       trajectory.frames.push_back(std::move(frame));
       frame = TrajectoryFrame{};
-      frame.bodies.reserve(n);
+      frame.bodies.reserve(n);  // n rows were there once
     }
   }
 }
