@@ -51,8 +51,9 @@ fs::path viewer_dir(bool headless) {
                  dir.c_str());
     return {};
   }
-  for (const char* package : {"three", "uplot", "playwright-core"}) {
-    if (!headless && std::strcmp(package, "playwright-core") == 0) continue;
+  std::vector<const char*> packages = {"three", "uplot"};
+  if (headless) packages.push_back("playwright-core");
+  for (const char* package : packages) {
     if (!fs::is_directory(dir / "node_modules" / package, ec)) {
       std::fprintf(stderr, "oba: the viewer's npm packages are not installed (no node_modules/%s): run `npm ci` in %s "
                    "(scripts/setup.sh does)\n", package, dir.c_str());
