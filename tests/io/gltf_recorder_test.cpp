@@ -17,7 +17,7 @@
 namespace oba {
 namespace {
 
-tinygltf::Model parse(const std::vector<std::byte>& glb) {
+tinygltf::Model parse(const std::string& glb) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string err, warn;
@@ -51,7 +51,7 @@ int channel_output(const tinygltf::Animation& animation, int node, const std::st
 
 struct RecordedRun {
   World start;
-  std::vector<std::byte> glb;
+  std::string glb;
   Trajectory trajectory;
 };
 
@@ -220,7 +220,7 @@ TEST(GltfRecorder, KhronosValidatorFindsNoIssueAtAll) {
   const std::filesystem::path dir = test::fresh_dir("gltf_validate");
   const RecordedRun run = record_run(40, dir);
   const std::filesystem::path animated = dir / "animated.glb";
-  ASSERT_TRUE(write_file_atomically(animated, run.glb).ok());
+  ASSERT_TRUE(write_file_atomically(animated, std::as_bytes(std::span(run.glb.data(), run.glb.size()))).ok());
 
   // Only static bodies: a file with no animation.
   World still = test::make_test_world();
@@ -235,13 +235,12 @@ TEST(GltfRecorder, KhronosValidatorFindsNoIssueAtAll) {
 
   // The control: the same animation with its interpolation misspelt (same
   // length, so the GLB stays well formed) must fail, or the check proves nothing.
-  std::vector<std::byte> bad = run.glb;
-  const std::string text(reinterpret_cast<const char*>(bad.data()), bad.size());
-  const size_t at = text.find("\"LINEAR\"");
+  std::string bad = run.glb;
+  const size_t at = bad.find("\"LINEAR\"");
   ASSERT_NE(at, std::string::npos);
-  bad[at + 6] = std::byte{'X'};
+  bad[at + 6] = 'X';
   const std::filesystem::path broken = dir / "broken.glb";
-  ASSERT_TRUE(write_file_atomically(broken, bad).ok());
+  ASSERT_TRUE(write_file_atomically(broken, std::as_bytes(std::span(bad.data(), bad.size()))).ok());
 
   std::string output, skip;
   const int status = validate({animated, motionless, nothing, broken}, output, skip);

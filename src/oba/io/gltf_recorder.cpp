@@ -180,7 +180,7 @@ void GltfRecorder::record_pose(Node& node, const Body& body) {
   for (double c : r) node.rotations.push_back(static_cast<float>(c));
 }
 
-std::vector<std::byte> GltfRecorder::glb() const {
+std::string GltfRecorder::glb() const {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "oba";
@@ -275,15 +275,12 @@ std::vector<std::byte> GltfRecorder::glb() const {
   std::ostringstream out;
   tinygltf::TinyGLTF writer;
   writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/false, /*writeBinary=*/true);
-  const std::string bytes = out.str();
-  std::vector<std::byte> result(bytes.size());
-  std::memcpy(result.data(), bytes.data(), bytes.size());
-  return result;
+  return std::move(out).str();  // no copy of what may be a hundred megabytes
 }
 
 Result<size_t> GltfRecorder::write(const std::filesystem::path& path) const {
-  const std::vector<std::byte> bytes = glb();
-  return write_file_atomically(path, bytes);
+  const std::string bytes = glb();
+  return write_file_atomically(path, std::as_bytes(std::span(bytes.data(), bytes.size())));
 }
 
 }  // namespace oba

@@ -38,8 +38,8 @@ class GltfRecorder {
 
   int frame_count() const { return static_cast<int>(frames_.size()); }
 
-  // The whole .glb file for the frames recorded so far.
-  std::vector<std::byte> glb() const;
+  // The bytes of the whole .glb file for the frames recorded so far.
+  std::string glb() const;
 
   // Writes glb() to `path` atomically (write_file_atomically), so it can be
   // called again as the run goes on. Returns the number of bytes written.
