@@ -215,6 +215,38 @@ TEST(SeparatingPlane, OverlapDirectionAttainsTheMinkowskiDepth) {
   EXPECT_GT(checked, 50);
 }
 
+TEST(SeparatingPlane, AcrossTheTouchingLimit) {
+  // Pairs brought to touch, then moved by δ from −1e-7 to 1e-7 of their size
+  // along the starting n. Apart, the distance is δ exactly (the gap along n
+  // is δ, a lower bound, and the touching points are δ apart, an upper
+  // bound); into overlap, the depth is the Minkowski reference's. Cold and
+  // warm, with the warm cache carried across the change of regime.
+  std::mt19937_64 rng(44);
+  NarrowPhaseScratch scratch;
+  for (int i = 0; i < 300; ++i) {
+    const Case c = random_case(rng, i % 2, (i / 2) % 2);
+    const double size = part_radius(c.a) + part_radius(c.b);
+    PairCache first;
+    const PlacedPart a(c.a, c.pa);
+    const SeparatingPlane start = separating_plane(a, PlacedPart(c.b, c.pb), first, scratch);
+    Pose touching = c.pb;
+    touching.position -= start.distance * start.n;
+    PairCache warm;
+    for (double delta : {1e-7, 1e-9, 1e-11, 0.0, -1e-11, -1e-9, -1e-7}) {
+      Pose pb = touching;
+      pb.position += delta * size * start.n;
+      PairCache cold;
+      const SeparatingPlane pc = separating_plane(a, PlacedPart(c.b, pb), cold, scratch);
+      const SeparatingPlane pw = separating_plane(a, PlacedPart(c.b, pb), warm, scratch);
+      const double expected =
+          delta >= 0 ? delta * size
+                     : -reference::minkowski_penetration(c.a.polyhedron, c.pa, c.b.polyhedron, pb).depth;
+      EXPECT_NEAR(pc.distance, expected, 1e-12 * size) << "case " << i << " delta " << delta;
+      EXPECT_NEAR(pw.distance, pc.distance, 1e-13 * size);
+    }
+  }
+}
+
 TEST(SeparatingPlane, TouchingBoxesHaveZeroDistanceAndTheFaceNormal) {
   const ConvexPart a = ConvexPart::make_polyhedron(ConvexPolyhedron::box(Vec3(1, 1, 1)));
   const ConvexPart b = ConvexPart::make_polyhedron(ConvexPolyhedron::box(Vec3(0.5, 0.5, 0.5)));

@@ -11,7 +11,7 @@
 //
 // Sweep and prune along one axis was tried first and rejected: on a 3-D pile
 // each box's interval overlaps a whole slice of the pile, n^(2/3) boxes, so
-// 10,000 boxes took 43 ms against about 5 for the tree (docs/benchmarks.md).
+// 10,000 boxes took 43 ms against about 13 for the tree (docs/benchmarks.md).
 //
 // Pairs that can never be close pairs are skipped: two parts of one body,
 // two bodies that cannot move (static and animated), and two bodies linked

@@ -1,5 +1,7 @@
 #include "oba/collision/close_pairs.h"
 
+#include <algorithm>
+
 namespace oba::collision {
 
 PlacedPart place(const World& world, std::span<const Pose> poses, int body, int part) {
@@ -9,20 +11,36 @@ PlacedPart place(const World& world, std::span<const Pose> poses, int body, int 
 
 const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world, std::span<const Pose> poses,
                                                                   double close_distance) {
-  ++stamp_;  // entries touched through cache() since the last call carry this stamp
   close_.clear();
+  next_.clear();
+  size_t old = 0;
+  // Old entries before `pair` survive only if the caller kept them.
+  const auto carry_until = [&](const PartPair* pair) {
+    for (; old < entries_.size() && (pair == nullptr || entries_[old].pair < *pair); ++old) {
+      if (entries_[old].kept) next_.push_back(Entry{entries_[old].pair, entries_[old].cache, false});
+    }
+  };
   for (const PartPair& pair : broad_.find_pairs(world, poses, close_distance)) {
-    Entry& entry = caches_[pair];
-    entry.stamp = stamp_;
+    carry_until(&pair);
+    Entry entry{pair, PairCache{}, false};
+    if (old < entries_.size() && entries_[old].pair == pair) entry.cache = entries_[old++].cache;
     const PlacedPart a = place(world, poses, pair.body_a, pair.part_a);
     const PlacedPart b = place(world, poses, pair.body_b, pair.part_b);
     const SeparatingPlane plane = separating_plane(a, b, entry.cache, scratch_);
     if (plane.close(close_distance)) close_.push_back(ClosePair{pair, plane});
+    next_.push_back(entry);
   }
-  // Pairs neither in the broad phase nor queried since the last call lose
-  // their cache.
-  std::erase_if(caches_, [this](const auto& item) { return item.second.stamp != stamp_; });
+  carry_until(nullptr);
+  std::swap(entries_, next_);
   return close_;
+}
+
+PairCache& CollisionDetector::cache(const PartPair& pair) {
+  auto it = std::lower_bound(entries_.begin(), entries_.end(), pair,
+                             [](const Entry& e, const PartPair& p) { return e.pair < p; });
+  if (it == entries_.end() || it->pair != pair) it = entries_.insert(it, Entry{pair, PairCache{}, false});
+  it->kept = true;
+  return it->cache;
 }
 
 const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world) {

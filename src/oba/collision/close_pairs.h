@@ -4,12 +4,11 @@
 // The detector owns the per-pair caches (last simplex, last separating axis)
 // so that they survive between the iterations of a position update and
 // between frames; a cache is dropped when its pair is neither in the broad
-// phase nor queried through cache() since the previous call.
+// phase nor asked for through cache() since the previous call.
 // After the first calls nothing is allocated unless new pairs appear.
 #pragma once
 
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "oba/collision/broad_phase.h"
@@ -40,35 +39,25 @@ class CollisionDetector {
   // Scratch for the narrow-phase calls a caller makes itself.
   NarrowPhaseScratch& scratch() { return scratch_; }
   // The cache of a pair (created cold if unknown), for queries of pairs the
-  // caller keeps after they left the broad phase. It survives while it is
-  // used at least once between two calls of find_close_pairs.
-  PairCache& cache(const PartPair& pair) {
-    Entry& e = caches_[pair];
-    e.stamp = stamp_ + 1;
-    return e.cache;
-  }
+  // caller keeps after they left the broad phase; it survives the next call
+  // of find_close_pairs. The reference is valid until the next call of
+  // either function.
+  PairCache& cache(const PartPair& pair);
 
  private:
-  struct PairHash {
-    size_t operator()(const PartPair& p) const {
-      size_t h = static_cast<size_t>(p.body_a) * 0x9E3779B97F4A7C15ull;
-      h ^= static_cast<size_t>(p.part_a) + 0x7F4A7C15 + (h << 6) + (h >> 2);
-      h ^= static_cast<size_t>(p.body_b) * 0xBF58476D1CE4E5B9ull + (h << 6) + (h >> 2);
-      h ^= static_cast<size_t>(p.part_b) + 0x94D049BB + (h << 6) + (h >> 2);
-      return h;
-    }
-  };
+  // Caches sorted by pair: the broad phase's output is sorted too, so each
+  // call matches old and new pairs in one linear merge, without hashing.
   struct Entry {
+    PartPair pair;
     PairCache cache;
-    unsigned stamp = 0;
+    bool kept = false;  // asked for through cache() since the last call
   };
 
   BroadPhase broad_;
-  std::unordered_map<PartPair, Entry, PairHash> caches_;
+  std::vector<Entry> entries_, next_;
   std::vector<ClosePair> close_;
   std::vector<Pose> own_poses_;
   NarrowPhaseScratch scratch_;
-  unsigned stamp_ = 0;
 };
 
 // Two bodies whose parts overlap by more than `tolerance` (metres).

@@ -84,6 +84,10 @@ Closest closest_segment(const Vec3& p0, const Vec3& p1, int i0, int i1) {
   if (t >= 1.0) return closest_point(p1, i1);
   Closest c;
   c.v = p0 + t * e;
+  // One more projection makes v perpendicular to the edge to rounding of v
+  // itself, not of p0: near contact |v| ≪ |p0|, and a tilt of n along an
+  // edge would change the gap min_B n·q − max_A n·q to first order.
+  c.v -= (c.v.dot(e) / ee) * e;
   c.weight = {1.0 - t, t, 0.0, 0.0};
   c.index = {i0, i1, 0, 0};
   c.size = 2;
