@@ -6,8 +6,11 @@
 
 #include <filesystem>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "oba/geometry/rotation.h"
 #include "oba/world/world.h"
@@ -84,11 +87,23 @@ inline void move_to_frame(World& world, const World& start, int frame) {
   world.time = t;
 }
 
-// A fresh empty folder under the test temporary directory.
+// The folders made by fresh_dir, removed when the test program ends.
+inline struct ScratchDirs {
+  std::vector<std::filesystem::path> dirs;
+  ~ScratchDirs() {
+    std::error_code ignored;
+    for (const std::filesystem::path& d : dirs) std::filesystem::remove_all(d, ignored);
+  }
+} scratch_dirs;
+
+// A fresh empty folder under the test temporary directory, named after the
+// process too, so that the Release and ASan suites may run at once.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("oba_io_" + name);
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("oba_io_" + std::to_string(getpid()) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  scratch_dirs.dirs.push_back(dir);
   return dir;
 }
 
