@@ -223,8 +223,8 @@ TEST(SeparatingPlane, AcrossTheTouchingLimit) {
   // warm, with the warm cache carried across the change of regime.
   std::mt19937_64 rng(44);
   NarrowPhaseScratch scratch;
-  for (int i = 0; i < 300; ++i) {
-    const Case c = random_case(rng, i % 2, (i / 2) % 2);
+  for (int i = 0; i < 360; ++i) {
+    const Case c = random_case(rng, i % 3, (i / 3) % 3);
     const double size = part_radius(c.a) + part_radius(c.b);
     PairCache first;
     const PlacedPart a(c.a, c.pa);
@@ -238,9 +238,7 @@ TEST(SeparatingPlane, AcrossTheTouchingLimit) {
       PairCache cold;
       const SeparatingPlane pc = separating_plane(a, PlacedPart(c.b, pb), cold, scratch);
       const SeparatingPlane pw = separating_plane(a, PlacedPart(c.b, pb), warm, scratch);
-      const double expected =
-          delta >= 0 ? delta * size
-                     : -reference::minkowski_penetration(c.a.polyhedron, c.pa, c.b.polyhedron, pb).depth;
+      const double expected = delta >= 0 ? delta * size : reference_of(Case{c.a, c.b, c.pa, pb}).distance;
       EXPECT_NEAR(pc.distance, expected, 1e-12 * size) << "case " << i << " delta " << delta;
       EXPECT_NEAR(pw.distance, pc.distance, 1e-13 * size);
     }
