@@ -1,10 +1,11 @@
 // Renders one frame of an output folder to a PNG, without a display.
 //
-//   node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H]
+//   node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H] [--see-through]
 //
 // Serves DIR as `oba view` does, opens the viewer in headless Chromium with
 // ?still=1 (the 3D view alone, at W×H pixels) at scene frame K, waits for the
-// frame to be drawn and saves a screenshot. `oba render` runs it.
+// frame to be drawn and saves a screenshot; --see-through draws static
+// bodies faintly (the viewer's "see-through static"). `oba render` runs it.
 //
 // Exit codes follow src/cli/commands.h: 0 written, 1 the browser failed,
 // 2 bad command line, 3 the folder, its animation.glb or the frame is unusable.
@@ -18,13 +19,17 @@ function fail(code, text) {
   process.exit(code);
 }
 
-const options = { width: 1280, height: 720 };
+const options = { width: 1280, height: 720, seeThrough: false };
 const args = process.argv.slice(2);
 for (let i = 0; i < args.length; ++i) {
+  if (args[i] === '--see-through') {
+    options.seeThrough = true;
+    continue;
+  }
   const key = args[i].replace(/^--/, '');
   if (!['dir', 'frame', 'out', 'width', 'height'].includes(key) || i + 1 >= args.length) {
     fail(2, `unknown or incomplete argument ${args[i]}\n` +
-      'usage: node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H]');
+      'usage: node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H] [--see-through]');
   }
   options[key] = args[++i];
 }
@@ -49,7 +54,7 @@ try {
   browser = await launch({ width, height });
   const pageErrors = [];
   browser.page.on('pageerror', (e) => pageErrors.push(e.message));
-  await browser.page.goto(`${url}?still=1&frame=${frame}`);
+  await browser.page.goto(`${url}?still=1&frame=${frame}${options.seeThrough ? '&seethrough=1' : ''}`);
   await browser.page.waitForFunction(() => window.oba && window.oba.state !== 'loading', null, { timeout: 60000 });
   const state = await browser.page.evaluate(() => ({ state: window.oba.state, error: window.oba.error }));
   if (state.state !== 'ready') {

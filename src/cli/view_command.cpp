@@ -1,7 +1,7 @@
 // oba view DIR [--port P]: serves an output folder of `oba run` and the web
 // viewer on http://127.0.0.1:P/ until Ctrl-C.
-// oba render DIR --frame K --out FILE.png [--width W --height H]: a still of
-// frame K drawn by the same viewer in headless Chromium.
+// oba render DIR --frame K --out FILE.png [--width W --height H] [--see-through]:
+// a still of frame K drawn by the same viewer in headless Chromium.
 //
 // Both run a Node.js script of viewer/ (serve.mjs, render.mjs; docs/viewer.md):
 // the viewer is a web page, and the browser automation that draws it without a
@@ -140,16 +140,18 @@ struct RenderOptions {
   std::string out;
   int width = 1280;
   int height = 720;
+  bool see_through = false;
 };
 
 int render(const RenderOptions& opt) {
   if (!is_output_folder(opt.dir)) return kExitBadInput;
   const fs::path viewer = viewer_dir(true);
   if (viewer.empty()) return kExitFailure;
-  return run_node(viewer / "render.mjs",
-                  {"--dir", opt.dir, "--frame", std::to_string(opt.frame), "--out", opt.out, "--width",
-                   std::to_string(opt.width), "--height", std::to_string(opt.height)},
-                  kExitInterrupted);
+  std::vector<std::string> args = {"--dir",   opt.dir,   "--frame", std::to_string(opt.frame),
+                                   "--out",   opt.out,   "--width", std::to_string(opt.width),
+                                   "--height", std::to_string(opt.height)};
+  if (opt.see_through) args.push_back("--see-through");
+  return run_node(viewer / "render.mjs", args, kExitInterrupted);
 }
 
 }  // namespace
@@ -174,6 +176,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", opt->out, "PNG file to write")->required();
   cmd->add_option("--width", opt->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
   cmd->add_option("--height", opt->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
+  cmd->add_flag("--see-through", opt->see_through, "Draw static bodies (floors, walls) faintly, to show what they hide");
   cmd->callback([opt, &exit_code] { exit_code = render(*opt); });
 }
 

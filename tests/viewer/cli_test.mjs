@@ -3,7 +3,8 @@
 //   node cli_test.mjs OBA DIR
 //
 // OBA is the oba executable, DIR an output folder of `oba run`. Checks that
-// `oba render` writes a PNG of the size asked for, different for two frames,
+// `oba render` writes a PNG of the size asked for, different for two frames
+// and with --see-through,
 // and refuses a missing folder, a frame outside the run and a missing --out
 // with the exit codes of docs/cli.md; and that `oba view` serves the viewer
 // and the folder's files on 127.0.0.1 only (nothing outside the folder), and
@@ -77,6 +78,10 @@ await check('oba render writes a PNG of the size asked for; two frames differ', 
   assert.deepEqual([first.width, first.height], [320, 200]);
   assert.deepEqual([second.width, second.height], [320, 200]);
   assert.ok(!first.bytes.equals(second.bytes), `frames ${frames[0]} and ${last} give the same image`);
+  const c = path.join(scratch, 'see-through.png');
+  r = run('render', dir, '--frame', String(frames[0]), '--out', c, '--width', '320', '--height', '200', '--see-through');
+  assert.equal(r.status, 0, r.stderr);
+  assert.ok(!pngSize(c).bytes.equals(first.bytes), '--see-through changes nothing');
 });
 
 await check('oba render refuses what it cannot draw, with the documented exit codes', async () => {

@@ -380,6 +380,20 @@ await check('contact points and normals: as many as contacts.csv has, and they t
   assert.deepEqual(again.thumb, on.thumb, 'showing them again restores the picture');
 });
 
+await check('static bodies can be drawn see-through, and back', async () => {
+  const moved = new Set((gltf.animations ?? []).flatMap((a) => a.channels.map((c) => c.target.node)));
+  const statics = gltf.nodes.filter((n, i) => n.mesh !== undefined && !moved.has(i));
+  assert.ok(statics.length > 0, 'the folder has no static body');
+  await page.locator('#scrub').fill('0');
+  const opaque = await analyse(await viewportShot());
+  await page.locator('#see-through').check();
+  const faint = await analyse(await viewportShot());
+  assert.ok(thumbDifference(opaque, faint) > 0.005, 'see-through static bodies change nothing on screen');
+  await page.locator('#see-through').uncheck();
+  const again = await analyse(await viewportShot());
+  assert.deepEqual(again.thumb, opaque.thumb, 'unchecked, the picture is as before');
+});
+
 // Folders with one file spoilt: the viewer must say what is wrong.
 const scratch = mkdtempSync(path.join(os.tmpdir(), 'oba-viewer-test-'));
 function folder(name, files) {

@@ -3,7 +3,8 @@
 // statistics plot together.
 //
 // URL parameters: frame=K shows scene frame K first; still=1 shows the canvas
-// alone (what `oba render` screenshots). window.oba exposes the state for
+// alone (what `oba render` screenshots); seethrough=1 draws static bodies
+// faintly. window.oba exposes the state for
 // render.mjs and the tests: state ('loading' | 'ready' | 'error' | 'empty'),
 // frame (the scene frame on show), index (its key), frameCount, frameRate,
 // playing, contactsShown, messages ({kind, text}), and setFrame(frame),
@@ -123,6 +124,9 @@ $('scrub').oninput = (e) => { player.pause(); player.seek(Number(e.target.value)
 $('speed').onchange = (e) => { player.speed = Number(e.target.value); if (player.playing) player.restartClock(); };
 const updateContactToggles = () => view?.setContactVisibility({ points: $('show-points').checked, normals: $('show-normals').checked });
 $('show-points').onchange = updateContactToggles;
+$('see-through').checked = params.get('seethrough') === '1';
+$('see-through').onchange = () => view?.setStaticSeeThrough($('see-through').checked);
+view?.setStaticSeeThrough($('see-through').checked);
 $('show-normals').onchange = updateContactToggles;
 window.addEventListener('keydown', (e) => {
   if (e.target instanceof HTMLInputElement && e.target.type !== 'range' && e.target.type !== 'checkbox') return;

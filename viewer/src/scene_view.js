@@ -116,6 +116,21 @@ export class SceneView {
       : this.keyTimes.length > 1 ? 1 / (this.keyTimes[1] - this.keyTimes[0]) : 0;
     this.frameNumbers = Array.from(this.keyTimes, (t) => (this.frameRate > 0 ? Math.round(t * this.frameRate) : 0));
 
+    // Static bodies are the ones the animation does not move. Their materials
+    // are their own copies (glTF materials are shared by colour), so that
+    // making them see-through leaves moving bodies of the same colour alone.
+    const moved = new Set((clip?.tracks ?? []).map((t) => t.name.split('.')[0]));
+    this.staticMaterials = [];
+    for (const body of this.model.children) {
+      if (moved.has(body.name)) continue;
+      body.traverse((o) => {
+        if (!o.isMesh) return;
+        o.material = o.material.clone();
+        this.staticMaterials.push(o.material);
+      });
+    }
+    this.setStaticSeeThrough(this.staticSeeThrough ?? false);
+
     this.showFrame(0);
     this.frameCamera();
     return { frames: this.keyTimes.length, frameRate: this.frameRate, bodies: this.bodyCount };
@@ -229,6 +244,18 @@ export class SceneView {
       this.sceneFrame.add(points, normals);
     }
     this.updateContacts();
+    this.render();
+  }
+
+  // Draws static bodies (floors, walls, a shaft) faintly, to see what they hide.
+  setStaticSeeThrough(on) {
+    this.staticSeeThrough = on;
+    for (const m of this.staticMaterials ?? []) {
+      m.transparent = on;
+      m.opacity = on ? 0.2 : 1;
+      m.depthWrite = !on;
+      m.needsUpdate = true;
+    }
     this.render();
   }
 
