@@ -91,8 +91,8 @@ TEST(BroadPhase, EqualsBruteForceOverManyFramesOfMotion) {
     const std::vector<PartPair> want = brute_force(world, poses, margin);
     ASSERT_EQ(got, want) << "frame " << frame;
     total += got.size();
-    // Small motions, and after frame 20 a stretch along y so that the sweep
-    // axis changes.
+    // Small motions, and after frame 20 a stretch along y that degrades the
+    // refitted tree until it is rebuilt.
     for (Pose& p : poses) {
       p.position += Vec3(step(rng), step(rng), step(rng));
       if (frame >= 20) p.position.y() *= 1.3;
@@ -100,6 +100,10 @@ TEST(BroadPhase, EqualsBruteForceOverManyFramesOfMotion) {
     }
   }
   EXPECT_GT(total, 1000u);  // the test is not vacuous
+  // Most calls refitted the tree (and were still exact); the stretch forced
+  // at least one rebuild beyond the first.
+  EXPECT_LT(broad.rebuilds(), 15);
+  EXPECT_GE(broad.rebuilds(), 2);
 }
 
 TEST(BroadPhase, SkipsPartsOfOneBodyStaticPairsAndJoints) {
