@@ -245,6 +245,41 @@ TEST(SeparatingPlane, AcrossTheTouchingLimit) {
   }
 }
 
+TEST(SeparatingPlane, ExtremeProportionsAndScales) {
+  // Thin plates, long rods and a 1 cm cube against a 100 m floor, near
+  // contact and at small tilts: the distance to 1e-9 of itself (floored at
+  // 1e-9 of the pair's size, far below the 1e-3 of the general test).
+  std::mt19937_64 rng(71);
+  std::uniform_real_distribution<double> gap(1e-6, 1e-2), tilt(-1e-3, 1e-3), slide(-1, 1);
+  const std::vector<Vec3> shapes = {Vec3(50, 50, 0.5), Vec3(2, 2, 1e-3), Vec3(3, 0.01, 0.01), Vec3(0.005, 0.005, 0.005)};
+  NarrowPhaseScratch scratch;
+  int checked = 0;
+  for (int i = 0; i < 400; ++i) {
+    const ConvexPart a = ConvexPart::make_polyhedron(ConvexPolyhedron::box(shapes[static_cast<size_t>(i % 4)]));
+    const ConvexPart b = ConvexPart::make_polyhedron(ConvexPolyhedron::box(shapes[static_cast<size_t>((i / 4) % 4)]));
+    const Quat qa(Eigen::AngleAxisd(tilt(rng), Vec3::UnitX()) * Eigen::AngleAxisd(tilt(rng), Vec3::UnitY()));
+    const Quat qb = (i % 3 == 0) ? reference::random_rotation(rng)
+                                 : Quat(Eigen::AngleAxisd(tilt(rng), Vec3::UnitY()) * Eigen::AngleAxisd(slide(rng), Vec3::UnitZ()));
+    const Pose pa{Vec3::Zero(), qa};
+    Pose pb{Vec3(slide(rng), slide(rng), 0), qb};
+    // Put B just above A along z: a first query, then shift by the gap wanted.
+    pb.position.z() = 200;
+    PairCache probe;
+    const SeparatingPlane far = separating_plane(PlacedPart(a, pa), PlacedPart(b, pb), probe, scratch);
+    pb.position.z() -= far.distance - gap(rng);
+    const double size = part_radius(a) + part_radius(b);
+    const double ref = reference::polyhedra_distance(a.polyhedron, pa, b.polyhedron, pb);
+    if (!(ref > 0)) continue;
+    ++checked;
+    PairCache cache;
+    const SeparatingPlane plane = separating_plane(PlacedPart(a, pa), PlacedPart(b, pb), cache, scratch);
+    EXPECT_NEAR(plane.distance, ref, 1e-9 * std::max(ref, 1e-9 * size)) << "case " << i;
+    for (const Vec3& q : reference::world_vertices(a.polyhedron, pa)) EXPECT_LE(plane.n.dot(q), plane.d + 1e-12 * size);
+    for (const Vec3& q : reference::world_vertices(b.polyhedron, pb)) EXPECT_GE(plane.n.dot(q), plane.d - 1e-12 * size);
+  }
+  EXPECT_GT(checked, 300);
+}
+
 TEST(SeparatingPlane, TouchingBoxesHaveZeroDistanceAndTheFaceNormal) {
   const ConvexPart a = ConvexPart::make_polyhedron(ConvexPolyhedron::box(Vec3(1, 1, 1)));
   const ConvexPart b = ConvexPart::make_polyhedron(ConvexPolyhedron::box(Vec3(0.5, 0.5, 0.5)));
