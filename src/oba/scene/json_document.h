@@ -20,8 +20,9 @@ namespace oba::scene {
 
 using Json = nlohmann::json;
 
-// Deeper than any scene needs (the deepest scene value, a compound part's
-// orientation axis, sits five levels down); bounds the parser's stack.
+// Deeper than any scene needs (the deepest scene value, a component of a
+// compound part's rotation axis, sits inside seven containers);
+// bounds the parser's stack.
 inline constexpr int kMaxJsonDepth = 64;
 
 // The JSON value of `text`, or nothing when it is not JSON. Repeated keys

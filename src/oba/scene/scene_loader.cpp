@@ -32,11 +32,12 @@ class NameTable {
  public:
   explicit NameTable(std::string kind) : kind_(std::move(kind)) {}
 
-  void define(const std::optional<std::string>& name, int index, const std::string& pointer, Diagnostics& d) {
-    if (!name) return;
+  // Records `name` for `index`; false (reported) when it is empty or taken.
+  bool define(const std::optional<std::string>& name, int index, const std::string& pointer, Diagnostics& d) {
+    if (!name) return false;
     if (name->empty()) {
       d.error(child_pointer(pointer, "name"), "must not be empty");
-      return;
+      return false;
     }
     const auto [it, inserted] = entries_.emplace(*name, Entry{index, pointer});
     if (!inserted) {
@@ -44,6 +45,7 @@ class NameTable {
               "duplicate " + kind_ + " name '" + *name + "' (first defined at " + it->second.pointer + ")");
       it->second.index = -1;
     }
+    return inserted;
   }
 
   // The index of the entry `reference` names, or nothing (reported unless
@@ -291,8 +293,10 @@ class SceneReader {
     // here, so a missing index also means the body cannot be built.
     const bool path_ok = b.kind != BodyKind::kAnimated || path.has_value();
     if (!name || !shape || !material || !path_ok || d_.count() != before) {
+      // Named all the same, so that joints on them add no "no such body";
+      // one clash is enough to report.
       for (long long i = 0; i < copies && name; ++i) {
-        bodies_.define(copies == 1 ? *name : *name + "[" + std::to_string(i) + "]", -1, pointer, d_);
+        if (!bodies_.define(copies == 1 ? *name : *name + "[" + std::to_string(i) + "]", -1, pointer, d_)) break;
       }
       return;
     }
@@ -368,7 +372,7 @@ class SceneReader {
             bodies_.define(body.name, -1, pointer, d_);
             return;
           }
-          bodies_.define(body.name, index, pointer, d_);
+          if (!bodies_.define(body.name, index, pointer, d_)) return;  // one clash is enough to report
           world_.bodies.push_back(std::move(body));
           body_pointers_.push_back(pointer);
         }
