@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium               # headless browser of `oba render` and the viewer tests (tests/viewer)
   blender python3-numpy  # the Blender import test; its glTF importer needs numpy
+  gnuplot-nox            # the efficiency plot (Figure 9) of tools/scenes/figure9.gp
 )
 
 missing=()

@@ -4,6 +4,7 @@ add_executable(oba
   progress.cpp
   interrupt.cpp
   run_command.cpp
+  bench_command.cpp
   info_command.cpp
   validate_command.cpp
   view_command.cpp)

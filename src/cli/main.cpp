@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   oba::cli::add_validate_command(app, exit_code);
   oba::cli::add_view_command(app, exit_code);
   oba::cli::add_render_command(app, exit_code);
+  oba::cli::add_bench_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,14 +1,26 @@
 // oba run SCENE: simulates a scene and writes the animation (.glb), the
 // trajectory and the per-frame statistics into the output folder.
+//
+// With --checkpoint-every N it also writes the full state every N frames
+// (checkpoint.txt, src/oba/io/checkpoint.h); `oba run --resume DIR` rebuilds
+// the outputs up to the last checkpoint from the trajectory and statistics
+// already in DIR and continues from there, bit for bit as if the run had
+// never stopped. To make that possible, a run that checkpoints drops the
+// warm-start caches right after each checkpoint (resumed or not), because a
+// resumed run starts without them (src/oba/io/checkpoint.h).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
 #include "interrupt.h"
+#include "oba/io/checkpoint.h"
 #include "oba/io/gltf_recorder.h"
+#include "oba/io/stats_reader.h"
 #include "oba/io/stats_writer.h"
+#include "oba/io/trajectory_reader.h"
 #include "oba/io/trajectory_writer.h"
 #include "oba/scene/scene_loader.h"
 #include "oba/sim/simulation.h"
@@ -17,12 +29,16 @@
 namespace oba::cli {
 namespace {
 
+constexpr const char* kCheckpointFile = "checkpoint.txt";
+
 struct RunOptions {
   std::string scene;
   std::string out;
+  std::string resume;
   int frames = -1;
   int progress_every = 0;
   int glb_every = 300;
+  int checkpoint_every = 0;
   bool quiet = false;
 };
 
@@ -31,50 +47,149 @@ int fail(const std::string& what, const std::string& why, int code) {
   return code;
 }
 
+// The writers of a run, open on the output folder.
+struct Outputs {
+  TrajectoryWriter trajectory;
+  StatsWriter stats;
+};
+
+// Rewrites DIR's trajectory and statistics up to the checkpoint's frame
+// (a killed run may have written later frames, which the resumed run
+// recomputes) and feeds those frames to the recorder. `world` is the scene
+// freshly loaded; it is left at the checkpoint's frame. The new files are
+// written beside the old ones and renamed over them, so a crash here loses
+// nothing.
+Result<Outputs> rebuild_outputs(const std::filesystem::path& out, const Checkpoint& cp, World& world,
+                                GltfRecorder& recorder) {
+  Result<Trajectory> old_trajectory = read_trajectory(out / "trajectory.csv");
+  if (!old_trajectory.ok()) return Error{"trajectory.csv: " + old_trajectory.error()};
+  Result<StatsTable> old_stats = read_stats(out / "stats.csv");
+  if (!old_stats.ok()) return Error{"stats.csv: " + old_stats.error()};
+  const Trajectory& t = old_trajectory.value();
+  const StatsTable& s = old_stats.value();
+  const size_t frames = static_cast<size_t>(cp.frame);
+  if (t.frames.size() < frames + 1 || s.rows.size() < frames)
+    return Error{"the outputs end before the checkpoint's frame " + std::to_string(cp.frame)};
+
+  const std::filesystem::path trajectory_tmp = out / "trajectory.csv.resume";
+  const std::filesystem::path stats_tmp = out / "stats.csv.resume";
+  auto trajectory = TrajectoryWriter::create(trajectory_tmp, world);
+  if (!trajectory.ok()) return Error{"trajectory: " + trajectory.error()};
+  auto stats = StatsWriter::create(stats_tmp, FrameStats::kColumns);
+  if (!stats.ok()) return Error{"statistics: " + stats.error()};
+  if (auto r = trajectory.value().write_frame(world); !r.ok()) return Error{"trajectory: " + r.error()};
+  for (size_t f = 1; f <= frames; ++f) {
+    const TrajectoryFrame& tf = t.frames[f];
+    if (tf.bodies.size() != world.bodies.size()) return Error{"trajectory.csv is of another scene"};
+    world.frame = tf.frame;
+    world.time = tf.time;
+    for (size_t i = 0; i < world.bodies.size(); ++i) {
+      Body& b = world.bodies[i];
+      const BodySample& x = tf.bodies[i];
+      b.x = x.x;
+      b.q = x.q;
+      b.p = x.p;
+      b.l = x.l;
+      if (!b.is_dynamic()) {
+        b.kinematic_v = x.v;
+        b.kinematic_omega = x.omega;
+      }
+    }
+    if (auto r = trajectory.value().write_frame(world); !r.ok()) return Error{"trajectory: " + r.error()};
+    if (auto r = stats.value().write_row(s.rows[f - 1]); !r.ok()) return Error{"statistics: " + r.error()};
+    recorder.add_frame(world);
+  }
+  std::error_code ec;
+  std::filesystem::rename(trajectory_tmp, out / "trajectory.csv", ec);
+  if (!ec) std::filesystem::rename(stats_tmp, out / "stats.csv", ec);
+  if (ec) return Error{ec.message()};
+  return Outputs{std::move(trajectory).value(), std::move(stats).value()};
+}
+
 int run(const RunOptions& opt) {
-  Result<World> loaded = load_scene_file(opt.scene);
+  if (opt.resume.empty() == opt.scene.empty()) {
+    std::fprintf(stderr, "oba run: give either a SCENE or --resume DIR\n");
+    return kExitUsage;
+  }
+  std::optional<Checkpoint> checkpoint;
+  std::filesystem::path out;
+  std::string scene = opt.scene;
+  int checkpoint_every = opt.checkpoint_every;
+  if (!opt.resume.empty()) {
+    out = opt.resume;
+    Result<Checkpoint> cp = read_checkpoint(out / kCheckpointFile);
+    if (!cp.ok()) return fail("resume", cp.error(), kExitBadInput);
+    checkpoint = std::move(cp).value();
+    scene = checkpoint->scene;
+    checkpoint_every = checkpoint->checkpoint_every;
+  } else {
+    out = opt.out.empty() ? std::filesystem::path("out") / std::filesystem::path(opt.scene).stem()
+                          : std::filesystem::path(opt.out);
+  }
+
+  Result<World> loaded = load_scene_file(scene);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;
   }
   World world = std::move(loaded).value();
-  const int frames = opt.frames >= 0 ? opt.frames : world.settings.frames;
+  const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;
 
-  const std::filesystem::path out =
-      opt.out.empty() ? std::filesystem::path("out") / std::filesystem::path(opt.scene).stem()
-                      : std::filesystem::path(opt.out);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) return fail(out.string(), ec.message(), kExitFailure);
 
-  auto trajectory = TrajectoryWriter::create(out / "trajectory.csv", world);
-  if (!trajectory.ok()) return fail("trajectory", trajectory.error(), kExitFailure);
-  auto stats = StatsWriter::create(out / "stats.csv", FrameStats::kColumns);
-  if (!stats.ok()) return fail("statistics", stats.error(), kExitFailure);
+  GltfRecorder recorder(world);
+  std::optional<Outputs> outputs;
+  if (checkpoint) {
+    Result<Outputs> rebuilt = rebuild_outputs(out, *checkpoint, world, recorder);
+    if (!rebuilt.ok()) return fail("resume " + out.string(), rebuilt.error(), kExitBadInput);
+    outputs.emplace(std::move(rebuilt).value());
+  } else {
+    auto trajectory = TrajectoryWriter::create(out / "trajectory.csv", world);
+    if (!trajectory.ok()) return fail("trajectory", trajectory.error(), kExitFailure);
+    auto stats = StatsWriter::create(out / "stats.csv", FrameStats::kColumns);
+    if (!stats.ok()) return fail("statistics", stats.error(), kExitFailure);
+    outputs.emplace(Outputs{std::move(trajectory).value(), std::move(stats).value()});
+    if (auto r = outputs->trajectory.write_frame(world); !r.ok()) return fail("trajectory", r.error(), kExitFailure);
+  }
 
   Simulation sim(world);
-  GltfRecorder recorder(world);
-  if (auto r = trajectory.value().write_frame(world); !r.ok()) return fail("trajectory", r.error(), kExitFailure);
+  // After the constructor, which starts accelerations as gravity.
+  if (checkpoint) {
+    if (auto r = restore_checkpoint(*checkpoint, world); !r.ok()) return fail("resume", r.error(), kExitBadInput);
+  }
   const std::filesystem::path glb = out / "animation.glb";
   auto write_glb = [&]() -> bool {
     auto r = recorder.write(glb);
     if (!r.ok()) std::fprintf(stderr, "oba run: %s: %s\n", glb.string().c_str(), r.error().c_str());
     return r.ok();
   };
+  const std::string scene_abs = std::filesystem::absolute(scene).string();
 
   install_interrupt_handler();
   Progress progress(frames, opt.progress_every, opt.quiet);
-  int done = 0;
+  int done = world.frame;
   while (done < frames && !interrupt_requested()) {
     const FrameStats s = sim.step();
     ++done;
     recorder.add_frame(world);
-    if (auto r = trajectory.value().write_frame(world); !r.ok()) return fail("trajectory", r.error(), kExitFailure);
+    if (auto r = outputs->trajectory.write_frame(world); !r.ok()) return fail("trajectory", r.error(), kExitFailure);
     const auto values = s.values();
-    if (auto r = stats.value().write_row(values); !r.ok()) return fail("statistics", r.error(), kExitFailure);
+    if (auto r = outputs->stats.write_row(values); !r.ok()) return fail("statistics", r.error(), kExitFailure);
     // Rewrite the animation now and then, so that even a killed run leaves
     // a valid .glb of its earlier frames (each write is atomic).
     if (opt.glb_every > 0 && done % opt.glb_every == 0 && done < frames && !write_glb()) return kExitFailure;
+    // The checkpoint comes after this frame's rows are flushed, so the
+    // outputs always reach at least its frame.
+    if (checkpoint_every > 0 && done % checkpoint_every == 0 && done < frames) {
+      Checkpoint cp = capture_checkpoint(world);
+      cp.scene = scene_abs;
+      cp.frames_total = frames;
+      cp.checkpoint_every = checkpoint_every;
+      if (auto r = write_checkpoint(out / kCheckpointFile, cp); !r.ok()) return fail("checkpoint", r.error(), kExitFailure);
+      sim.reset_caches();
+    }
     progress.update(done);
   }
   progress.finish(done);
@@ -82,6 +197,8 @@ int run(const RunOptions& opt) {
   if (!opt.quiet) std::fprintf(stderr, "wrote %s/{animation.glb, trajectory.csv, stats.csv}\n", out.string().c_str());
   if (done < frames) {
     std::fprintf(stderr, "oba run: interrupted after frame %d of %d; outputs are valid up to it\n", done, frames);
+    if (checkpoint_every > 0)
+      std::fprintf(stderr, "oba run: `oba run --resume %s` continues from the last checkpoint\n", out.string().c_str());
     return kExitInterrupted;
   }
   return kExitOk;
@@ -92,8 +209,8 @@ int run(const RunOptions& opt) {
 void add_run_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Simulate a scene and write its animation, trajectory and statistics");
-  cmd->add_option("scene", opt->scene, "Scene file (JSON, see docs/scene-format.md)")->required();
-  cmd->add_option("--frames", opt->frames, "Number of frames to simulate (default: the scene's)")
+  cmd->add_option("scene", opt->scene, "Scene file (JSON, see docs/scene-format.md)");
+  cmd->add_option("--frames", opt->frames, "Number of frames to simulate (default: the scene's, or the resumed run's)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", opt->out, "Output folder (default: out/<scene name>)");
   cmd->add_option("--progress-every", opt->progress_every,
@@ -101,6 +218,13 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--glb-every", opt->glb_every, "Rewrite the .glb every N frames during the run (0: only at the end)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--checkpoint-every", opt->checkpoint_every,
+                  "Write the full state to OUT/checkpoint.txt every N frames (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--resume", opt->resume,
+                  "Continue the run in this output folder from its last checkpoint, instead of starting a SCENE")
+      ->excludes("--out")
+      ->excludes("--checkpoint-every");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress output");
   cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
 }

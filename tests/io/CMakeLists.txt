@@ -7,4 +7,5 @@ oba_add_test(io_tests
     triangle_mesh_test.cpp
     gltf_recorder_test.cpp
     blender_import_test.cpp
-  LIBS oba_io TinyGLTF::TinyGLTF)
+    checkpoint_test.cpp
+  LIBS oba_io oba_sim TinyGLTF::TinyGLTF)

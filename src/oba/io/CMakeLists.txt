@@ -7,7 +7,8 @@ add_library(oba_io STATIC
   stats_writer.cpp
   stats_reader.cpp
   triangle_mesh.cpp
-  gltf_recorder.cpp)
+  gltf_recorder.cpp
+  checkpoint.cpp)
 # Debian ships tinygltf as a shared library built with its default options
 # (nlohmann json, stb image), so no translation unit here defines
 # TINYGLTF_IMPLEMENTATION: linking TinyGLTF::TinyGLTF brings the code.

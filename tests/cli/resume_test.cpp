@@ -1,0 +1,84 @@
+// `oba run --checkpoint-every` and `oba run --resume`: a run stopped part-way
+// (and cut mid-line, as a kill leaves it) and resumed produces the same
+// trajectory, statistics (but for wall-clock times) and animation, byte for
+// byte, as a run that never stopped. Also `oba bench` on a short run.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "oba/io/stats_reader.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("oba_cli_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+int oba(const std::string& args) {
+  const std::string cmd = std::string(OBA_EXE) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+const std::string kStack = std::string(OBA_SOURCE_DIR) + "/scenes/stack.json";
+
+// The stack's cubes land on each other from frame 10 on, so the frames after
+// the checkpoint have contacts, impulses and accelerations to get right.
+TEST(Resume, StoppedAndResumedRunEqualsUninterruptedOne) {
+  const fs::path whole = fresh_dir("whole"), part = fresh_dir("part");
+  ASSERT_EQ(oba("run " + kStack + " -q --frames 36 --checkpoint-every 12 --out " + whole.string()), 0);
+  // Stopped after frame 30: its last checkpoint is frame 24.
+  ASSERT_EQ(oba("run " + kStack + " -q --frames 30 --checkpoint-every 12 --out " + part.string()), 0);
+  ASSERT_TRUE(fs::exists(part / "checkpoint.txt"));
+  { std::ofstream(part / "trajectory.csv", std::ios::app) << "31,1.0333,0,flo"; }  // killed mid-write
+  ASSERT_EQ(oba("run -q --resume " + part.string() + " --frames 36"), 0);
+
+  EXPECT_TRUE(slurp(whole / "trajectory.csv") == slurp(part / "trajectory.csv"));
+  EXPECT_TRUE(slurp(whole / "animation.glb") == slurp(part / "animation.glb"));
+  const auto a = oba::read_stats(whole / "stats.csv"), b = oba::read_stats(part / "stats.csv");
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a.value().rows.size(), 36u);
+  ASSERT_EQ(b.value().rows.size(), 36u);
+  for (size_t c = 0; c < a.value().columns.size(); ++c) {
+    const std::string& name = a.value().columns[c];
+    if (name == "seconds" || name.ends_with("_seconds")) continue;  // wall clock
+    for (size_t r = 0; r < 36; ++r) EXPECT_EQ(a.value().rows[r][c], b.value().rows[r][c]) << name << " frame " << r + 1;
+  }
+  EXPECT_GT(a.value().rows[35][static_cast<size_t>(a.value().column("contacts"))], 0);
+}
+
+TEST(Resume, RefusesAFolderWithoutCheckpoint) {
+  const fs::path dir = fresh_dir("none");
+  EXPECT_EQ(oba("run -q --resume " + dir.string()), 3);
+  EXPECT_EQ(oba("run -q"), 2);  // neither a scene nor --resume
+}
+
+TEST(Bench, PrintsTable2ColumnsBesideThePapers) {
+  const fs::path dir = fresh_dir("bench");
+  ASSERT_EQ(oba("bench stack pendulum -q --frames 3 --out " + dir.string()), 0);
+  const std::string csv = slurp(dir / "bench.csv");
+  EXPECT_NE(csv.find("\nstack,10,10,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\npendulum,6,6,"), std::string::npos) << csv;
+  // The paper's Stack: 6.6 close pairs, 29 collisions, 25.7 contacts, 600 frames, 0.9 s.
+  EXPECT_NE(csv.find(",6.6,29,25.7,600,0.9,3,0\n"), std::string::npos) << csv;
+  EXPECT_NE(slurp(dir / "bench.md").find("| stack | 10 (10) |"), std::string::npos);
+}
+
+}  // namespace
