@@ -1,8 +1,10 @@
 #include "oba/qp/clp_solver.h"
 
 #include <ClpSimplex.hpp>
+#include <ClpSolve.hpp>
 #include <CoinFinite.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -34,14 +36,30 @@ Status status_from_clp(const ClpSimplex& model) {
   }
 }
 
+// The largest finite bound: the scale of the data, as opposed to that of the
+// iterate, which Clp sometimes ends with huge free variables of no curvature.
+double data_scale(const Problem& p) {
+  double scale = 1.0;
+  for (const Eigen::VectorXd* v : {&p.l, &p.u, &p.xl, &p.xu})
+    for (Eigen::Index i = 0; i < v->size(); ++i)
+      if (std::isfinite((*v)[i])) scale = std::max(scale, std::abs((*v)[i]));
+  return scale;
+}
+
+constexpr double kClpTimeLimit = 60.0;
+
+bool accepted(const Residuals& r, double scale) {
+  return r.primal_relative <= ClpSolver::kClpAcceptance && r.primal <= ClpSolver::kClpAcceptance * scale &&
+         r.dual_relative <= ClpSolver::kClpAcceptance && r.gap_relative <= ClpSolver::kClpAcceptance;
+}
+
+double worst(const Residuals& r) { return std::max({r.primal_relative, r.dual_relative, r.gap_relative}); }
+
 }  // namespace
 
-Result ClpSolver::solve(const Problem& problem) {
-  validate(problem);
-  const auto start = std::chrono::steady_clock::now();
+Result ClpSolver::solve_with(const Problem& problem, Algorithm algorithm) const {
   const int n = problem.num_variables();
   const int m = problem.num_constraints();
-
   SparseMatrix a = problem.A;
   a.makeCompressed();
   // Clp reads the lower triangle column by column: the transpose of our upper one.
@@ -50,8 +68,10 @@ Result ClpSolver::solve(const Problem& problem) {
 
   ClpSimplex model;
   model.setLogLevel(settings.verbose ? 1 : 0);
-  model.setMaximumIterations(settings.max_iterations > 0 ? 1000000 : 0);
-  if (settings.time_limit_seconds < 1e29) model.setMaximumSeconds(settings.time_limit_seconds);
+  // Clp's QP simplex can cycle for ever (seen on degenerate position
+  // updates), so it always gets an iteration and a time limit.
+  model.setMaximumIterations(std::max(1000, 20 * (n + m)));
+  model.setMaximumSeconds(std::min(settings.time_limit_seconds, kClpTimeLimit));
   const std::vector<double> xl = to_clp(problem.xl), xu = to_clp(problem.xu);
   const std::vector<double> l = to_clp(problem.l), u = to_clp(problem.u);
   model.loadProblem(n, m, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), xl.data(), xu.data(),
@@ -60,8 +80,24 @@ Result ClpSolver::solve(const Problem& problem) {
     model.loadQuadraticObjective(n, lower.outerIndexPtr(), lower.innerIndexPtr(), lower.valuePtr());
   model.setObjectiveOffset(-problem.r);  // Clp's offset enters with a minus sign
 
-  if (algorithm_ == Algorithm::Barrier) model.barrier(false);
-  else model.primal();
+  if (algorithm == Algorithm::PrimalSimplex) {
+    model.primal();
+  } else {
+    model.setPrimalTolerance(1e-10);
+    model.setDualTolerance(1e-10);
+    ClpSolve options;
+    if (algorithm == Algorithm::UnscaledBarrier) model.scaling(0);
+    if (algorithm == Algorithm::Barrier || algorithm == Algorithm::UnscaledBarrier) {
+      options.setSolveType(ClpSolve::useBarrierNoCross);
+      options.setPresolveType(ClpSolve::presolveOff);
+    } else {
+      // No crossover: Clp's crossover runs its QP simplex, which aborted the
+      // process on an infeasible position update.
+      options.setSolveType(ClpSolve::useBarrierNoCross);
+      options.setPresolveType(ClpSolve::presolveOn);
+    }
+    model.initialSolve(options);
+  }
 
   Result result;
   result.status = status_from_clp(model);
@@ -71,8 +107,31 @@ Result ClpSolver::solve(const Problem& problem) {
   result.iterations = model.numberIterations();
   result.objective = problem.objective(result.x);
   result.residuals = compute_residuals(problem, result.x, result.y, result.z);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (result.status == Status::Optimal && !accepted(result.residuals, data_scale(problem)))
+    result.status = Status::NumericalFailure;
   return result;
+}
+
+Result ClpSolver::solve(const Problem& problem) {
+  validate(problem);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Algorithm> attempts{algorithm_};
+  if (algorithm_ == Algorithm::Automatic)
+    attempts = {Algorithm::Barrier, Algorithm::UnscaledBarrier, Algorithm::PresolvedBarrier};
+  Result best;
+  int iterations = 0;
+  for (Algorithm algorithm : attempts) {
+    Result r = solve_with(problem, algorithm);
+    iterations += r.iterations;
+    // An accepted optimum or a verdict of infeasibility ends the search; of
+    // failed attempts the one with the smallest residuals is kept.
+    const bool final = r.status != Status::NumericalFailure && r.status != Status::IterationLimit;
+    if (final || best.x.size() == 0 || worst(r.residuals) < worst(best.residuals)) best = std::move(r);
+    if (final) break;
+  }
+  best.iterations = iterations;
+  best.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return best;
 }
 
 }  // namespace oba::qp

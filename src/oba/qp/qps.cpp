@@ -3,6 +3,7 @@
 #include "oba/qp/problem_builder.h"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <istream>
@@ -23,6 +24,16 @@ enum class Section { None, Name, Rows, Columns, Rhs, Ranges, Bounds, QuadTriangl
 enum class RowType : char { N = 'N', E = 'E', L = 'L', G = 'G' };
 
 // Splits a line into at most 8 whitespace-separated tokens (no MPS line has more).
+// "'text'", built with append: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
+std::string quoted(std::string_view text) {
+  std::string out;
+  out.reserve(text.size() + 2);
+  out.push_back('\'');
+  out.append(text);
+  out.push_back('\'');
+  return out;
+}
+
 int tokenize(std::string_view line, std::string_view (&tokens)[8]) {
   int count = 0;
   std::size_t i = 0;
@@ -74,10 +85,12 @@ class Reader {
 
   double number(std::string_view s) const {
     double value = 0.0;
+    if (!s.empty() && s[0] == '+') s.remove_prefix(1);  // from_chars does not take a '+'
+    if (s.empty()) fail("empty number");
     const char* end = s.data() + s.size();
     auto [ptr, ec] = std::from_chars(s.data(), end, value);
     if (ec == std::errc::result_out_of_range) return s[0] == '-' ? -kInfinity : kInfinity;
-    if (ec != std::errc() || ptr != end || std::isnan(value)) fail("'" + std::string(s) + "' is not a number");
+    if (ec != std::errc() || ptr != end || std::isnan(value)) fail(quoted(s) + " is not a number");
     // 1e30 and beyond is the MPS way of writing infinity.
     if (value >= 1e30) return kInfinity;
     if (value <= -1e30) return -kInfinity;
@@ -295,9 +308,10 @@ std::string format(double value) {
 }
 
 std::string numbered(char prefix, int index, int width) {
-  std::string digits = std::to_string(index);
-  if (static_cast<int>(digits.size()) < width) digits.insert(0, static_cast<std::size_t>(width) - digits.size(), '0');
-  return prefix + digits;
+  // Built in a buffer: GCC 12 warns falsely (-Wrestrict) on char + std::string.
+  char buffer[24];
+  const int length = std::snprintf(buffer, sizeof buffer, "%c%0*d", prefix, width, index);
+  return std::string(buffer, static_cast<std::size_t>(length));
 }
 
 int name_width(int count) {

@@ -23,20 +23,27 @@ std::string_view to_string(Status status) {
 
 namespace {
 
-// Adds side i's share to the violation and the dual objective: the dual
-// objective's term for a bound pair is l·y⁺ − u·y⁻, a dual of the wrong sign
-// for an infinite side contributing nothing (it shows in the dual residual of
-// a well-posed solution only through its size, which is why it is bounded).
+// Adds one bound pair's share to the totals: the constraint violation of the
+// value, the dual objective's term l·y⁺ − u·y⁻, and the dual infeasibility of
+// a multiplier whose sign asks for a bound that does not exist (y > 0 with
+// l = −∞, or y < 0 with u = +∞).
 struct SideTotals {
   double violation = 0.0;
+  double sign_violation = 0.0;
   double support = 0.0;
   double bound_norm = 0.0;
 };
 
 void add_side(double value, double lo, double hi, double dual, SideTotals& t) {
   t.violation = std::max({t.violation, lo - value, value - hi});
-  if (dual > 0.0 && std::isfinite(lo)) t.support += lo * dual;
-  if (dual < 0.0 && std::isfinite(hi)) t.support += hi * dual;
+  if (dual > 0.0) {
+    if (std::isfinite(lo)) t.support += lo * dual;
+    else t.sign_violation = std::max(t.sign_violation, dual);
+  }
+  if (dual < 0.0) {
+    if (std::isfinite(hi)) t.support += hi * dual;
+    else t.sign_violation = std::max(t.sign_violation, -dual);
+  }
   if (std::isfinite(lo)) t.bound_norm = std::max(t.bound_norm, std::abs(lo));
   if (std::isfinite(hi)) t.bound_norm = std::max(t.bound_norm, std::abs(hi));
 }
@@ -55,7 +62,7 @@ Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Ei
   Residuals r;
   auto inf_norm = [](const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; };
   r.primal = t.violation;
-  r.dual = inf_norm(px + p.q - aty - z);
+  r.dual = std::max(inf_norm(px + p.q - aty - z), t.sign_violation);
   r.primal_relative = r.primal / std::max({1.0, inf_norm(ax), inf_norm(x), t.bound_norm});
   r.dual_relative = r.dual / std::max({1.0, inf_norm(px), inf_norm(p.q), inf_norm(aty), inf_norm(z)});
   const double xpx = x.dot(px);

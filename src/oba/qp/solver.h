@@ -42,7 +42,7 @@ struct Settings {
 /// unscaled problem, so that both backends are judged the same way.
 struct Residuals {
   double primal = 0.0;  ///< ‖constraint violation of x‖∞ (rows and bounds)
-  double dual = 0.0;    ///< ‖Px + q − Aᵀy − z‖∞
+  double dual = 0.0;    ///< max(‖Px + q − Aᵀy − z‖∞, size of multipliers of the wrong sign)
   double primal_relative = 0.0;
   double dual_relative = 0.0;
   double gap_relative = 0.0;

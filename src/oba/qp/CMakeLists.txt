@@ -1,0 +1,13 @@
+# The QP layer: problem, builder, QPS files and two solver backends (Clp, and
+# oba's interior-point method). Stands alone: depends on no other layer.
+add_library(oba_qp STATIC
+  problem.cpp
+  problem_builder.cpp
+  solver.cpp
+  clp_solver.cpp
+  standard_form.cpp
+  kkt_system.cpp
+  interior_point_solver.cpp
+  qps.cpp
+  polish.cpp)
+target_link_libraries(oba_qp PUBLIC oba_options PRIVATE PkgConfig::CLP)

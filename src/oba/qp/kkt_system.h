@@ -1,0 +1,71 @@
+// The linear system at the heart of the interior-point method (one
+// factorisation, two solves per iteration):
+//
+//   K = [ P + Dx + ρI     Aᵀ       ]   (n + m square, symmetric quasi-definite)
+//       [ A            −(E + δI)   ]
+//
+// Dx ≥ 0 (n) and E ≥ 0 (m) are diagonals that change every iteration; P and A
+// do not change during a solve. The regularisations ρ, δ > 0 make K
+// quasi-definite, so an LDLᵀ factorisation exists for any symmetric ordering
+// (Vanderbei 1995) and no pivoting is needed; solves are then refined against
+// the unregularised matrix, so ρ and δ cost accuracy only through the number
+// of refinement steps.
+//
+// Following OSQP's kkt.h, the matrix is assembled once per sparsity pattern,
+// in the fill-reducing (AMD) order, with an index map from each diagonal entry
+// to its place in the permuted storage; an iteration only rewrites those
+// values and refactors numerically. The symbolic analysis is kept across
+// solves whose P and A have the same pattern (the simulation re-solves with
+// the same close pairs), so re-solving pays only the numeric work.
+#pragma once
+
+#include "oba/qp/problem.h"
+
+#include <Eigen/SparseCholesky>
+
+#include <vector>
+
+namespace oba::qp {
+
+class KktSystem {
+ public:
+  /// Prepares for matrices P (n×n, upper triangle) and A (m×n). Re-uses the
+  /// symbolic analysis when the patterns match the previous call's.
+  void setup(const SparseMatrix& P, const SparseMatrix& A);
+
+  /// Factors K for the given diagonals. Returns false when the factorisation
+  /// broke down (a zero pivot, or pivots of the wrong sign: K is not
+  /// quasi-definite in floating point); the caller raises ρ, δ and retries.
+  bool factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta);
+
+  /// Solves K₀ [x; y] = [bx; by] with K₀ the unregularised matrix (ρ = δ = 0),
+  /// by the regularised factorisation plus iterative refinement. Returns the
+  /// relative residual ‖K₀ sol − b‖∞ / max(1, ‖b‖∞) reached.
+  double solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Eigen::VectorXd& x, Eigen::VectorXd& y,
+               int max_refinement_steps = 10);
+
+  /// Number of symbolic analyses done so far (tests check the re-use).
+  int analyses() const { return analyses_; }
+
+ private:
+  void multiply_unregularised(const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
+
+  int n_ = 0, m_ = 0;
+  const SparseMatrix* P_ = nullptr;
+  const SparseMatrix* A_ = nullptr;
+  SparseMatrix kkt_;                 // permuted upper triangle of K
+  std::vector<int> value_map_;       // entry of the unpermuted K -> place in kkt_'s values
+  std::vector<int> diag_position_;   // place of K(k,k) in kkt_'s values, k in original order
+  Eigen::VectorXd base_diagonal_;    // diagonal of [P 0; 0 0]
+  Eigen::VectorXd dx_, e_;           // current diagonals, for refinement
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm_, perm_inverse_;
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
+  // Patterns of the last setup, to detect re-use.
+  std::vector<int> p_outer_, p_inner_, a_outer_, a_inner_;
+  bool analysed_ = false;
+  int analyses_ = 0;
+  // Work vectors.
+  Eigen::VectorXd rhs_, sol_, residual_, correction_, permuted_, product_;
+};
+
+}  // namespace oba::qp

@@ -1,0 +1,25 @@
+// Solution polishing: from an interior-point solution, guess the active
+// constraints and solve the equality-constrained QP they define exactly.
+//
+// An interior-point method stops at a small duality gap, not at the
+// optimum: a constraint that is active with a tiny multiplier is left slack
+// by about gap / multiplier, and an inactive one may hold a variable a hair
+// away from where the objective wants it. The simulation's stages need the
+// point itself (a body at rest must stay exactly at rest), so, as OSQP does,
+// the rows whose dual exceeds their slack are taken as active, the reduced
+// KKT system [P + δI, Cᵀ; C, −δI] is factored (sparse LDLᵀ, δ = 1e-10) and
+// refined against the unregularised system, and the polished point replaces
+// the solution only if it satisfies every constraint and every dual sign to
+// the given tolerance with residuals no worse than before.
+#pragma once
+
+#include "oba/qp/problem.h"
+#include "oba/qp/solver.h"
+
+namespace oba::qp {
+
+// Polishes an Optimal `result` of `problem` in place; returns whether the
+// polished point was accepted. Results of any other status are left alone.
+bool polish(const Problem& problem, Result& result, double tolerance = 1e-9);
+
+}  // namespace oba::qp

@@ -1,0 +1,15 @@
+# QP layer tests. The synthetic position-update generator is shared with bench/qp.
+oba_add_test(qp_test
+  SOURCES
+    problem_builder_test.cpp
+    qps_test.cpp
+    backends_test.cpp
+    infeasibility_test.cpp
+    warm_start_test.cpp
+    synthetic_position_update.cpp
+  LIBS oba_qp)
+
+# Maros-Meszaros: the problems with n < 1000 by default, the whole set as a long test.
+oba_add_test(qp_maros_meszaros_test SOURCES maros_meszaros_test.cpp LIBS oba_qp)
+oba_add_test(qp_maros_meszaros_long_test SOURCES maros_meszaros_test.cpp LIBS oba_qp LABELS long)
+target_compile_definitions(qp_maros_meszaros_long_test PRIVATE OBA_MM_ALL=1)
