@@ -2,4 +2,16 @@ oba_add_test(sim_tests
   SOURCES
     free_flight_test.cpp
     simulation_test.cpp
+    response_test.cpp
+    frame_test.cpp
+    position_update_test.cpp
+    random_scenes_test.cpp
+    settling_test.cpp
   LIBS oba_sim)
+
+# Minutes-long runs (CTest label "long"): the issue's 50 piles of 20 to 100
+# bodies, and the paper's Stack at rest.
+oba_add_test(sim_long_tests
+  SOURCES random_piles_long_test.cpp stack_long_test.cpp
+  LIBS oba_sim oba_scene
+  LABELS long)

@@ -1,4 +1,9 @@
 add_library(oba_sim STATIC
   free_flight.cpp
+  position_qp.cpp
+  position_update.cpp
+  response_bodies.cpp
+  momentum_update.cpp
+  acceleration_update.cpp
   simulation.cpp)
-target_link_libraries(oba_sim PUBLIC oba_world)
+target_link_libraries(oba_sim PUBLIC oba_world oba_collision oba_qp)

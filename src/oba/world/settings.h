@@ -1,6 +1,8 @@
 // Everything that a scene may set about how it is simulated.
 #pragma once
 
+#include <string>
+
 #include "oba/geometry/types.h"
 
 namespace oba {
@@ -28,11 +30,22 @@ struct SolverSettings {
   // fraction; it gives up after `max_position_iterations` QPs.
   double improvement_tolerance = 1e-6;
   int max_position_iterations = 50;
-  // Cone iterations of the acceleration update (section 3.2.2).
-  int acceleration_iterations = 3;
+  // Contacts approaching slower than this (m/s) do not bounce (ε = 0): the
+  // velocity that gravity adds in one frame, g Δt = 0.33 m/s at the paper's
+  // constants, must not make a resting body hop (Box2D and Jolt use the same
+  // rule, with 1 m/s).
+  double restitution_threshold = 1.0;
+  // Most solves of the acceleration update's cone iteration (section 3.2.2).
+  // The paper stops at 3; oba stops earlier when no side case is left, and
+  // allows 20: with 3 a stack of cubes in a shaft never comes to rest, with 10
+  // its top two cubes still rock
+  // (docs/contact-response.md).
+  int acceleration_iterations = 20;
   // The hybrid with retroactive detection (section 3.5): c_max = 0 is pure OBA.
   int hybrid_max_collisions = 0;
   double hybrid_min_velocity = 0.0;
+  // The QP backend of every stage: "oba" (the interior-point solver) or "clp".
+  std::string qp_backend = "oba";
 };
 
 struct SimulationSettings {

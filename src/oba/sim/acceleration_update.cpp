@@ -1,0 +1,194 @@
+#include "oba/sim/acceleration_update.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "oba/geometry/rotation.h"
+#include "oba/sim/stage_qp.h"
+
+namespace oba {
+namespace {
+
+Vec3 point_velocity(const Body& b, const Vec3& point) {
+  return b.velocity() + b.angular_velocity().cross(point - b.x);
+}
+
+// Acceleration of a body's material point beyond a + α × r: the centripetal
+// ω × (ω × r) and the gyroscopic γ × r with γ = −I⁻¹(ω × I ω), which the
+// rotation of an asymmetric body has even without torque.
+Vec3 velocity_product_terms(const Body& b, const Vec3& point) {
+  const Vec3 r = point - b.x;
+  const Vec3 w = b.angular_velocity();
+  Vec3 extra = w.cross(w.cross(r));
+  if (b.is_dynamic()) {
+    const Vec3 gamma = -(b.inv_inertia_world() * w.cross(b.inertia_world() * w));
+    extra += gamma.cross(r);
+  }
+  return extra;
+}
+
+// Inward normal of side h of the octagonal acceleration cone of slope μ:
+// μ⁻¹ n + cos(πh/4) nx + sin(πh/4) ny. Equation (25) has μ⁻¹ cos(π/8) n,
+// which puts the octagon inside the circular cone; its dual, the implicit
+// friction force, then reaches μ / cos(π/8) ≈ 1.08 μ, more than Coulomb's
+// law allows. Without the factor the octagon circumscribes the acceleration
+// cone and its dual is the octagon inscribed in the friction cone, the same
+// cone (15) the momentum update uses: friction between μ cos(π/8) and μ.
+// (docs/contact-response.md)
+Vec3 acceleration_cone_side(const collision::Contact& c, double mu, int h) {
+  return c.n / mu + cone_side_direction(c, h);
+}
+
+}  // namespace
+
+AccelerationUpdate::AccelerationUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
+
+void AccelerationUpdate::build(const World& world, std::span<const collision::Contact> contacts) {
+  builder_.clear();
+  for (int k = 0; k < bodies_.num_variables(); ++k) builder_.add_variable();
+  const Vec3 g = world.settings.gravity;
+
+  // Objective (23): −m g·a + ½ m a·a + ½ αᵀ I α.
+  for (int b : bodies_.bodies()) {
+    const Body& body = world.bodies[static_cast<size_t>(b)];
+    const int v = bodies_.variable(b);
+    const Mat3 inertia = body.inertia_world();
+    for (int r = 0; r < 3; ++r) {
+      builder_.add_quadratic(v + r, v + r, body.mass);
+      builder_.add_linear(v + r, -body.mass * g[r]);
+      for (int c = r; c < 3; ++c) builder_.add_quadratic(v + 3 + r, v + 3 + c, inertia(r, c));
+    }
+  }
+
+  // Adds sign · (a + α × r) of `body` at `point` to rows row..row+2, or nothing
+  // for a body without variables (static and animated bodies: a = α = 0).
+  auto add_point_acceleration = [&](int row, int body, const Vec3& point, double sign) {
+    const int v = bodies_.variable(body);
+    if (v < 0) return;
+    const Mat3 lever = cross_matrix(point - world.bodies[static_cast<size_t>(body)].x);
+    for (int k = 0; k < 3; ++k) {
+      builder_.add_coefficient(row + k, v + k, sign);
+      // α × r = −[r]× α
+      for (int c = 0; c < 3; ++c) builder_.add_coefficient(row + k, v + 3 + c, -sign * lever(k, c));
+    }
+  };
+
+  contact_var_.clear();
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const collision::Contact& c = contacts[i];
+    const int av = builder_.add_variable();
+    builder_.add_variable();
+    builder_.add_variable();
+    contact_var_.push_back(av);
+    // (21): a(q) − (B's point acceleration) + (A's) = 0.
+    const int row = builder_.add_row(0.0, 0.0);
+    builder_.add_row(0.0, 0.0);
+    builder_.add_row(0.0, 0.0);
+    for (int k = 0; k < 3; ++k) builder_.add_coefficient(row + k, av + k, 1.0);
+    add_point_acceleration(row, c.body_b, c.point, -1.0);
+    add_point_acceleration(row, c.body_a, c.point, 1.0);
+
+    const double mu = friction_[i];
+    if (mu > 0.0) {
+      for (int h = 0; h < 8; ++h) {
+        const Vec3 side = acceleration_cone_side(c, mu, h);
+        const int cone = builder_.add_row(side.dot(tips_[i]), qp::kInfinity);
+        for (int k = 0; k < 3; ++k) builder_.add_coefficient(cone, av + k, side[k]);
+      }
+    } else {
+      const int cone = builder_.add_row(0.0, qp::kInfinity);  // (22)
+      for (int k = 0; k < 3; ++k) builder_.add_coefficient(cone, av + k, c.n[k]);
+    }
+  }
+
+  // Joints: (a_b + α_b × r_b + extra_b) − (a_a + α_a × r_a + extra_a) = 0.
+  for (const Joint& j : world.joints) {
+    const Body& a = world.bodies[static_cast<size_t>(j.body_a)];
+    const Vec3 point = a.x + a.q * j.anchor_a;
+    Vec3 known = -velocity_product_terms(a, point);
+    if (j.body_b >= 0) known += velocity_product_terms(world.bodies[static_cast<size_t>(j.body_b)], point);
+    const int row = builder_.add_row(-known.x(), -known.x());
+    builder_.add_row(-known.y(), -known.y());
+    builder_.add_row(-known.z(), -known.z());
+    add_point_acceleration(row, j.body_b, point, 1.0);
+    add_point_acceleration(row, j.body_a, point, -1.0);
+  }
+  builder_.build(problem_);
+}
+
+AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const collision::Contact> contacts) {
+  const auto start = std::chrono::steady_clock::now();
+  AccelerationUpdateStats stats;
+  const double dt = world.settings.frame_time;
+  for (Body& b : world.bodies) {
+    if (!b.is_dynamic()) continue;
+    b.a = world.settings.gravity;
+    b.alpha = Vec3::Zero();
+  }
+  bodies_.collect(world, contacts);
+  contact_accel_.assign(contacts.size(), Vec3::Zero());
+  if (bodies_.bodies().empty()) return stats;
+
+  // Tips: the relative acceleration that halts each contact in one frame.
+  tips_.resize(contacts.size());
+  friction_.resize(contacts.size());
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const collision::Contact& c = contacts[i];
+    Vec3 rel = Vec3::Zero();
+    if (c.body_b >= 0) rel += point_velocity(world.bodies[static_cast<size_t>(c.body_b)], c.point);
+    if (c.body_a >= 0) rel -= point_velocity(world.bodies[static_cast<size_t>(c.body_a)], c.point);
+    tips_[i] = -rel / dt;
+    const Body& any_a = world.bodies[static_cast<size_t>(c.body_a >= 0 ? c.body_a : c.body_b)];
+    const Body& any_b = world.bodies[static_cast<size_t>(c.body_b >= 0 ? c.body_b : c.body_a)];
+    friction_[i] = combined_friction(world.material_of(any_a), world.material_of(any_b));
+  }
+
+  const int iterations = std::max(1, world.settings.solver.acceleration_iterations);
+  qp::Result result, solved_result;
+  bool solved = false;
+  for (int it = 0; it < iterations; ++it) {
+    build(world, contacts);
+    result = solve_polished(*solver_, problem_);
+    ++stats.qps;
+    if (log_ != nullptr) log_->add(QpStage::kAcceleration, problem_, static_cast<int>(contacts.size()), result);
+    if (result.status != qp::Status::Optimal || !result.x.allFinite()) {
+      ++stats.warnings;
+      break;
+    }
+    solved = true;
+    solved_result = result;
+    for (size_t i = 0; i < contacts.size(); ++i) contact_accel_[i] = result.x.segment<3>(contact_var_[i]);
+    // Classify each cone: tip (all rows tight), interior (all slack), or side.
+    int side_cases = 0;
+    for (size_t i = 0; i < contacts.size(); ++i) {
+      if (friction_[i] <= 0.0) continue;
+      const collision::Contact& c = contacts[i];
+      const Vec3 d = contact_accel_[i] - tips_[i];
+      const double tol = 1e-7 * (contact_accel_[i].norm() + tips_[i].norm() + world.settings.gravity.norm());
+      int tight = 0;
+      for (int h = 0; h < 8; ++h) {
+        const Vec3 side = acceleration_cone_side(c, friction_[i], h);
+        if (side.dot(d) <= tol) ++tight;
+      }
+      if (tight > 0 && tight < 8) {
+        ++side_cases;
+        tips_[i] = contact_accel_[i] - c.n.dot(contact_accel_[i]) * c.n;  // (24)
+      }
+    }
+    stats.side_cases = side_cases;
+    if (side_cases == 0) break;
+  }
+  if (solved) {
+    for (int b : bodies_.bodies()) {
+      Body& body = world.bodies[static_cast<size_t>(b)];
+      const int v = bodies_.variable(b);
+      body.a = solved_result.x.segment<3>(v);
+      body.alpha = solved_result.x.segment<3>(v + 3);
+    }
+  }
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return stats;
+}
+
+}  // namespace oba

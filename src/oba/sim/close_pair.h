@@ -1,0 +1,33 @@
+// A close pair of the position update, the paper's P = ⟨A, B, C⟩ (section
+// 3.1.5, Table 1): two convex parts of two bodies, their separating plane at
+// the current positions, and the set C of their critical vertices, which
+// only grows within a frame.
+#pragma once
+
+#include <vector>
+
+#include "oba/collision/broad_phase.h"
+#include "oba/collision/separating_plane.h"
+#include "oba/geometry/types.h"
+
+namespace oba {
+
+struct ClosePair {
+  collision::PartPair parts;
+  collision::SeparatingPlane plane;
+  Vec3 nx = Vec3::UnitX();  // the tangents of equation (7): n, nx, ny = n × nx
+  Vec3 ny = Vec3::UnitY();
+  std::vector<int> critical_a;  // vertex ids of part A (collision::kSphereSupport for a sphere)
+  std::vector<int> critical_b;
+
+  // Adds a critical vertex unless C has it already; returns whether it was new.
+  static bool add_critical(std::vector<int>& set, int vertex) {
+    for (int v : set) {
+      if (v == vertex) return false;
+    }
+    set.push_back(vertex);
+    return true;
+  }
+};
+
+}  // namespace oba

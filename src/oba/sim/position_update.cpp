@@ -1,0 +1,253 @@
+#include "oba/sim/position_update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "oba/collision/critical_vertices.h"
+#include "oba/geometry/rotation.h"
+#include "oba/sim/stage_qp.h"
+
+namespace oba {
+namespace {
+
+// The nonlinear objective needs no absolute floor below this (m², the square
+// of a displacement far below anything visible) to call itself unchanged.
+constexpr double kObjectiveFloor = 1e-14;
+
+// Joints close to a tenth of the overlap tolerance: a chain of n links then
+// keeps its far end within n/10 of that tolerance of where it should be.
+constexpr double kJointTolerance = 0.1;
+
+// How far body b may still move towards anything: its distance to the
+// target plus the sweep of its farthest point by the remaining rotation.
+double reach_of(const World& world, const Body& b, const Pose& target) {
+  if (!b.is_dynamic()) return 0.0;
+  Vec3 dx, dr;
+  target_perturbation(b.pose(), target, dx, dr);
+  return dx.norm() + dr.norm() * world.shape_of(b).radius();
+}
+
+}  // namespace
+
+PositionUpdate::PositionUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
+
+PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver) : solver_(std::move(solver)) {}
+
+double PositionUpdate::objective(const World& world, const PositionTargets& targets) {
+  double total = 0.0;
+  for (size_t i = 0; i < world.bodies.size(); ++i) {
+    const Body& b = world.bodies[i];
+    if (!b.is_dynamic()) continue;
+    Vec3 dx, dr;
+    target_perturbation(b.pose(), targets.pose[i], dx, dr);
+    if (world.settings.solver.objective == PositionObjective::kDiameterWeighted) {
+      const double diameter = world.shape_of(b).diameter();
+      total += dx.squaredNorm() + diameter * diameter * dr.squaredNorm();
+    } else {
+      total += b.mass * dx.squaredNorm() + dr.dot(b.inertia_world() * dr);
+    }
+  }
+  return total;
+}
+
+int PositionUpdate::detect(const World& world, const std::vector<double>& reach, double& max_excess) {
+  const SolverSettings& s = world.settings.solver;
+  poses_.resize(world.bodies.size());
+  double max_reach = 0.0;
+  for (size_t i = 0; i < world.bodies.size(); ++i) {
+    poses_[i] = world.bodies[i].pose();
+    max_reach = std::max(max_reach, reach[i]);
+  }
+
+  // Find current close pairs and add them to S (Table 1, first step).
+  std::vector<char> seen(pairs_.size(), 0);
+  const auto& found = detector_.find_close_pairs(world, poses_, s.close_distance + 2.0 * max_reach);
+  for (const collision::ClosePair& cp : found) {
+    const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
+    auto it = index_.find(cp.parts);
+    if (it == index_.end()) {
+      if (cp.plane.distance >= s.close_distance + reach[a] + reach[b]) continue;
+      it = index_.emplace(cp.parts, static_cast<int>(pairs_.size())).first;
+      ClosePair fresh;
+      fresh.parts = cp.parts;
+      pairs_.push_back(std::move(fresh));
+      seen.push_back(0);
+    }
+    pairs_[static_cast<size_t>(it->second)].plane = cp.plane;
+    seen[static_cast<size_t>(it->second)] = 1;
+  }
+
+  // Every pair of S gets its plane at the current positions (never the QP's
+  // δx, δy: section 3.1.4) and its critical vertices added to C.
+  int added = 0;
+  max_excess = -std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    ClosePair& pair = pairs_[k];
+    const collision::PartPair& pp = pair.parts;
+    const collision::PlacedPart pa = collision::place(world, poses_, pp.body_a, pp.part_a);
+    const collision::PlacedPart pb = collision::place(world, poses_, pp.body_b, pp.part_b);
+    if (seen[k] == 0) pair.plane = collision::separating_plane(pa, pb, detector_.cache(pp), detector_.scratch());
+    collision::tangent_frame(pair.plane.n, pair.nx, pair.ny);
+    const double look_ahead = reach[static_cast<size_t>(pp.body_a)] + reach[static_cast<size_t>(pp.body_b)];
+    collision::find_critical_vertices(pa, pb, pair.plane, s.slab_width + look_ahead, critical_scratch_);
+    for (int v : critical_scratch_.a) added += ClosePair::add_critical(pair.critical_a, v) ? 1 : 0;
+    for (int v : critical_scratch_.b) added += ClosePair::add_critical(pair.critical_b, v) ? 1 : 0;
+    const double tolerance =
+        s.overlap_tolerance * std::min(world.shape_of(world.bodies[static_cast<size_t>(pp.body_a)]).diameter(),
+                                       world.shape_of(world.bodies[static_cast<size_t>(pp.body_b)]).diameter());
+    max_excess = std::max(max_excess, -pair.plane.distance - tolerance);
+  }
+  // A joint's common point that came apart (linearisation of (26)) counts
+  // like an overlap: the loop goes on until it is closed.
+  for (const Joint& j : world.joints) {
+    const Body& a = world.bodies[static_cast<size_t>(j.body_a)];
+    Vec3 gap = a.x + a.q * j.anchor_a - j.anchor_b;
+    double size = world.shape_of(a).diameter();
+    if (j.body_b >= 0) {
+      const Body& b = world.bodies[static_cast<size_t>(j.body_b)];
+      gap = a.x + a.q * j.anchor_a - (b.x + b.q * j.anchor_b);
+      size = std::min(size, world.shape_of(b).diameter());
+    }
+    max_excess = std::max(max_excess, gap.norm() - kJointTolerance * s.overlap_tolerance * size);
+  }
+  return added;
+}
+
+void PositionUpdate::apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x) {
+  for (size_t i = 0; i < world.bodies.size(); ++i) {
+    Body& b = world.bodies[i];
+    if (!b.is_dynamic()) continue;
+    const int v = qp_builder_.body_variable(static_cast<int>(i));
+    if (v < 0) {
+      // Unconstrained: the QP's optimum is the target, exactly.
+      b.x = targets.pose[i].position;
+      b.q = targets.pose[i].orientation;
+      continue;
+    }
+    b.x += x.segment<3>(v);
+    b.q = (quat_from_rotation_vector(x.segment<3>(v + 3)) * b.q).normalized();
+  }
+}
+
+PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets) {
+  const SolverSettings& s = world.settings.solver;
+  PositionUpdateStats stats;
+  pairs_.clear();
+  index_.clear();
+
+  std::vector<std::vector<Pose>> history;  // iterates to roll back to
+  std::vector<double> reach(world.bodies.size(), 0.0);
+  auto current_poses = [&] {
+    std::vector<Pose> p(world.bodies.size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = world.bodies[i].pose();
+    return p;
+  };
+  auto restore = [&](const std::vector<Pose>& p) {
+    for (size_t i = 0; i < p.size(); ++i) {
+      world.bodies[i].x = p[i].position;
+      world.bodies[i].q = p[i].orientation;
+    }
+  };
+
+  bool last_feasible = true, converged = false, elastic = false;
+  double objective_before_step = std::numeric_limits<double>::infinity();
+  std::vector<Pose> best = current_poses();
+  double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
+  double excess = 0.0;
+  for (int iteration = 0;; ++iteration) {
+    for (size_t i = 0; i < world.bodies.size(); ++i) reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
+    const int added = detect(world, reach, excess);
+    const double objective_now = objective(world, targets);
+    const double positive_excess = std::max(0.0, excess);
+    if (positive_excess < best_excess || (positive_excess == best_excess && objective_now < best_objective)) {
+      best = current_poses();
+      best_excess = positive_excess;
+      best_objective = objective_now;
+    }
+    // At the targets (objective zero) nothing can improve: one QP suffices.
+    const bool unchanged = objective_now <= kObjectiveFloor ||
+                           std::abs(objective_before_step - objective_now) <=
+                               s.improvement_tolerance * std::max(objective_before_step, objective_now) + kObjectiveFloor;
+    if (iteration > 0 && last_feasible && added == 0 && excess <= 0.0 && unchanged) {
+      converged = true;
+      break;
+    }
+    if (stats.qps >= s.max_position_iterations) break;
+
+    qp_builder_.build(world, targets, pairs_, elastic, problem_);
+    if (problem_.num_variables() == 0) {
+      // Nothing constrains any body: every one goes to its target.
+      apply_step(world, targets, Eigen::VectorXd());
+      converged = true;
+      break;
+    }
+    const qp::Result result = solve_polished(*solver_, problem_);
+    ++stats.qps;
+    if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, static_cast<int>(pairs_.size()), result);
+    if (result.status == qp::Status::Optimal && result.x.allFinite()) {
+      history.push_back(current_poses());
+      apply_step(world, targets, result.x);
+      objective_before_step = objective_now;
+      last_feasible = true;
+      continue;
+    }
+    // Infeasible (or the solver gave up): roll back one iterate, keeping S and C.
+    last_feasible = false;
+    if (result.status != qp::Status::PrimalInfeasible) ++stats.warnings;
+    if (!history.empty()) {
+      restore(history.back());
+      history.pop_back();
+      ++stats.rollbacks;
+    } else if (!elastic) {
+      elastic = true;
+      ++stats.warnings;
+    } else {
+      break;  // even the elastic QP failed: keep the frame's start
+    }
+  }
+
+  if (!converged) {
+    stats.hit_iteration_cap = true;
+    ++stats.warnings;
+    if (excess > 0.0 && best_excess < excess) {
+      restore(best);
+      for (size_t i = 0; i < world.bodies.size(); ++i) reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
+      detect(world, reach, excess);
+    }
+  }
+  stats.elastic = elastic;
+  stats.iterations = stats.qps;
+  stats.close_pairs = static_cast<int>(pairs_.size());
+  for (const ClosePair& p : pairs_) {
+    stats.critical_vertices += static_cast<int>(p.critical_a.size() + p.critical_b.size());
+    stats.max_overlap = std::max(stats.max_overlap, -p.plane.distance);
+  }
+  stats.objective = objective(world, targets);
+  return stats;
+}
+
+const std::vector<collision::Contact>& PositionUpdate::find_current_contacts(const World& world) {
+  pairs_.clear();
+  index_.clear();
+  const std::vector<double> no_reach(world.bodies.size(), 0.0);
+  double excess = 0.0;
+  detect(world, no_reach, excess);
+  return find_contacts(world);
+}
+
+const std::vector<collision::Contact>& PositionUpdate::find_contacts(const World& world) {
+  contacts_.clear();
+  poses_.resize(world.bodies.size());
+  for (size_t i = 0; i < world.bodies.size(); ++i) poses_[i] = world.bodies[i].pose();
+  for (const ClosePair& pair : pairs_) {
+    const collision::PartPair& pp = pair.parts;
+    collision::find_contact_points(collision::place(world, poses_, pp.body_a, pp.part_a),
+                                   collision::place(world, poses_, pp.body_b, pp.part_b), pair.plane,
+                                   world.settings.solver.contact_tolerance, contact_scratch_, contacts_);
+  }
+  return contacts_;
+}
+
+}  // namespace oba

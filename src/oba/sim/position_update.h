@@ -1,0 +1,112 @@
+// The position update of section 3.1: iterated QPs that move every dynamic
+// body as close as possible to its target without overlap (Table 1).
+//
+//   S ← ∅
+//   repeat
+//     find current close pairs and add to S
+//     for all close pairs P = ⟨A, B, C⟩ ∈ S
+//       calculate the separating plane ⟨n, d⟩ for A and B
+//       find current critical vertices and add them to C
+//     solve QP
+//     if infeasible: roll back all body positions
+//     else: update the current positions
+//   while the QP was infeasible, or critical vertices were added, or the
+//         objective changed
+//
+// Decisions where the paper is silent (docs/position-update.md):
+// - "Close" and the critical slab look ahead: a pair is close when its gap is
+//   below close_distance plus how far its two bodies still have to go to
+//   their targets, and the slab widens by the same amount, so that a body
+//   falling fast onto another already has its lower vertices constrained
+//   in the first QP instead of learning them after passing through.
+// - The loop stops at the first iteration whose fresh geometry shows: the
+//   last QP feasible, no critical vertex added, every close pair overlapping
+//   by at most the tolerance, and the objective changed by less than
+//   improvement_tolerance (relative) since the previous iteration. It gives up
+//   after max_position_iterations QPs, restoring the least-overlapping
+//   iterate and counting a warning.
+// - Rollback pops one iterate; an infeasible QP at the frame's starting
+//   positions (possible only when animated bodies moved into others) switches
+//   to the elastic QP, which trades overlap for distance at a steep price
+//   and always has a solution: a crushed body survives, overlapping as
+//   little as the QP can make it, with a warning.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "oba/collision/close_pairs.h"
+#include "oba/collision/contact_points.h"
+#include "oba/collision/critical_vertices.h"
+#include "oba/qp/solver.h"
+#include "oba/sim/close_pair.h"
+#include "oba/sim/position_qp.h"
+#include "oba/sim/qp_log.h"
+#include "oba/world/world.h"
+
+namespace oba {
+
+struct PositionUpdateStats {
+  int close_pairs = 0;
+  int critical_vertices = 0;
+  int qps = 0;
+  int rollbacks = 0;
+  int iterations = 0;
+  int warnings = 0;          // iteration cap hit, elastic fallback, solver trouble
+  bool hit_iteration_cap = false;
+  bool elastic = false;
+  double max_overlap = 0.0;  // deepest remaining overlap over the close pairs, m
+  double objective = 0.0;    // (5) or (6) at the final positions
+};
+
+class PositionUpdate {
+ public:
+  explicit PositionUpdate(qp::Backend backend);
+  // With a solver of the caller's (tests force infeasible QPs this way).
+  explicit PositionUpdate(std::unique_ptr<qp::Solver> solver);
+
+  // Moves the dynamic bodies of `world` from their current poses towards
+  // `targets` (one pose per body; only dynamic bodies' are read).
+  PositionUpdateStats run(World& world, const PositionTargets& targets);
+
+  // Records every QP solved from now on into `log` (nullptr: none).
+  void set_log(QpLog* log) { log_ = log; }
+
+  // Forgets what the narrow phase remembers between frames (witness
+  // simplices, separating axes), as a fresh simulation would have it.
+  void reset_caches() { detector_ = collision::CollisionDetector(); }
+
+  // The close pairs S of the last run with their planes at the final positions.
+  const std::vector<ClosePair>& close_pairs() const { return pairs_; }
+
+  // The contact points of the last run's final positions (section 3.2).
+  const std::vector<collision::Contact>& find_contacts(const World& world);
+
+  // The close pairs and contact points of the world as it stands, without
+  // moving anything (the start of a simulation).
+  const std::vector<collision::Contact>& find_current_contacts(const World& world);
+
+  // The objective (5) or (6) of the bodies' current poses against `targets`.
+  static double objective(const World& world, const PositionTargets& targets);
+
+ private:
+  // Finds close pairs, recomputes every plane and grows C; returns the
+  // number of critical vertices added and sets the deepest overlap.
+  int detect(const World& world, const std::vector<double>& reach, double& max_overlap);
+  void apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x);
+
+  std::unique_ptr<qp::Solver> solver_;
+  collision::CollisionDetector detector_;
+  collision::CriticalVertices critical_scratch_;
+  collision::ContactScratch contact_scratch_;
+  PositionQp qp_builder_;
+  qp::Problem problem_;
+  std::vector<ClosePair> pairs_;  // S, in order of discovery
+  std::map<collision::PartPair, int> index_;  // S by parts
+  std::vector<Pose> poses_;
+  std::vector<collision::Contact> contacts_;
+  QpLog* log_ = nullptr;
+};
+
+}  // namespace oba

@@ -1,0 +1,26 @@
+#include "oba/sim/response_bodies.h"
+
+namespace oba {
+
+void ResponseBodies::collect(const World& world, std::span<const collision::Contact> contacts) {
+  var_.assign(world.bodies.size(), -1);
+  auto mark = [&](int b) {
+    if (b >= 0 && world.bodies[static_cast<size_t>(b)].is_dynamic()) var_[static_cast<size_t>(b)] = 0;
+  };
+  for (const collision::Contact& c : contacts) {
+    mark(c.body_a);
+    mark(c.body_b);
+  }
+  for (const Joint& j : world.joints) {
+    mark(j.body_a);
+    mark(j.body_b);
+  }
+  bodies_.clear();
+  for (size_t b = 0; b < var_.size(); ++b) {
+    if (var_[b] < 0) continue;
+    var_[b] = 6 * static_cast<int>(bodies_.size());
+    bodies_.push_back(static_cast<int>(b));
+  }
+}
+
+}  // namespace oba

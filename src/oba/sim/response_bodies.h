@@ -1,0 +1,32 @@
+// The bodies that take part in a response QP (sections 3.2.1, 3.2.2): the
+// dynamic bodies touched by a contact or a joint, each with six variables.
+// Bodies that nothing touches keep their motion and stay out of the QP, so
+// its size follows the contacts, not the scene.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "oba/sim/friction_cone.h"
+#include "oba/world/world.h"
+
+namespace oba {
+
+class ResponseBodies {
+ public:
+  // Numbers the dynamic bodies of `contacts` and of the world's joints,
+  // in body order, six variables apiece starting at variable 0.
+  void collect(const World& world, std::span<const collision::Contact> contacts);
+
+  // First variable (linear part; the angular part follows at +3) of body b,
+  // or -1 when b has no variables (static, animated or untouched).
+  int variable(int body) const { return body < 0 ? -1 : var_[static_cast<size_t>(body)]; }
+  const std::vector<int>& bodies() const { return bodies_; }
+  int num_variables() const { return 6 * static_cast<int>(bodies_.size()); }
+
+ private:
+  std::vector<int> var_;
+  std::vector<int> bodies_;
+};
+
+}  // namespace oba

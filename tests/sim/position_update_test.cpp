@@ -1,0 +1,173 @@
+// The position update of section 3.1 on its own: targets given, the bodies
+// moved as close to them as non-overlap allows.
+#include "oba/sim/position_update.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "oba/collision/close_pairs.h"
+#include "oba/sim/simulation.h"
+#include "test_world.h"
+
+namespace oba {
+namespace {
+
+PositionTargets targets_at_current(const World& w) {
+  PositionTargets t;
+  for (const Body& b : w.bodies) t.pose.push_back(b.pose());
+  return t;
+}
+
+// Section 3.1.2's example in 3-D: two unit cubes side by side, each wanting
+// the other's place at x = 0. The quadratic objective (5) moves each by half.
+TEST(PositionUpdate, TwoBodiesWantingOnePlaceShareTheMoveEqually) {
+  World w = test::empty_world(Vec3::Zero());
+  const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));
+  const int b = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.6, 0, 0));
+  PositionTargets t = targets_at_current(w);
+  t.pose[a].position = Vec3::Zero();
+  t.pose[b].position = Vec3::Zero();
+  PositionUpdate update(qp::Backend::Oba);
+  const PositionUpdateStats stats = update.run(w, t);
+  EXPECT_NEAR(w.bodies[a].x.x(), -0.5, 1e-6);
+  EXPECT_NEAR(w.bodies[b].x.x(), 0.5, 1e-6);
+  EXPECT_NEAR(w.bodies[a].x.y(), 0.0, 1e-6);
+  EXPECT_LE(stats.max_overlap, 1e-6);
+  EXPECT_FALSE(stats.hit_iteration_cap);
+}
+
+// A solver that reports the n-th solve infeasible, then defers to Clp's
+// neighbour, the oba backend.
+class FailingSolver : public qp::Solver {
+ public:
+  explicit FailingSolver(int fail_on) : fail_on_(fail_on), inner_(qp::make_solver(qp::Backend::Oba)) {}
+  std::string_view name() const override { return "failing"; }
+  qp::Result solve(const qp::Problem& p) override {
+    if (++calls_ == fail_on_) {
+      qp::Result r;
+      r.status = qp::Status::PrimalInfeasible;
+      return r;
+    }
+    return inner_->solve(p);
+  }
+  void set_warm_start(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) override {}
+
+ private:
+  int fail_on_;
+  int calls_ = 0;
+  std::unique_ptr<qp::Solver> inner_;
+};
+
+TEST(PositionUpdate, InfeasibleQpRollsBackAndStillConverges) {
+  World w = test::empty_world(Vec3::Zero());
+  const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));
+  const int b = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.6, 0, 0));
+  PositionTargets t = targets_at_current(w);
+  t.pose[a].position = Vec3::Zero();
+  t.pose[b].position = Vec3::Zero();
+  PositionUpdate update(std::make_unique<FailingSolver>(2));
+  const PositionUpdateStats stats = update.run(w, t);
+  EXPECT_EQ(stats.rollbacks, 1);
+  EXPECT_NEAR(w.bodies[a].x.x(), -0.5, 1e-6);
+  EXPECT_NEAR(w.bodies[b].x.x(), 0.5, 1e-6);
+}
+
+TEST(PositionUpdate, InfeasibleFirstQpFallsBackToTheElasticForm) {
+  World w = test::empty_world(Vec3::Zero());
+  const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));
+  const int b = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.6, 0, 0));
+  PositionTargets t = targets_at_current(w);
+  t.pose[a].position = Vec3(-0.1, 0, 0);
+  t.pose[b].position = Vec3(0.1, 0, 0);
+  PositionUpdate update(std::make_unique<FailingSolver>(1));
+  const PositionUpdateStats stats = update.run(w, t);
+  EXPECT_TRUE(stats.elastic);
+  EXPECT_GE(stats.warnings, 1);
+  EXPECT_LE(stats.max_overlap, 1e-3);
+  EXPECT_TRUE(w.bodies[a].x.allFinite() && w.bodies[b].x.allFinite());
+}
+
+// A box between two animated walls that close in to less than its width:
+// no configuration is free of overlap. The frame goes on, with a warning,
+// finite state and the overlap the elastic QP leaves.
+TEST(PositionUpdate, CrushedBodySurvivesWithAWarning) {
+  World w = test::empty_world(Vec3::Zero());
+  const int box = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3::Zero());
+  for (double side : {-1.0, 1.0}) {
+    const int wall = test::add_box(w, Vec3(0.25, 2, 2), Vec3(side * 0.8, 0, 0));
+    w.bodies[wall].kind = BodyKind::kAnimated;
+    w.bodies[wall].path = static_cast<int>(w.paths.size());
+    w.assign_mass(w.bodies[wall]);
+    w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(side * 0.8, 0, 0), Quat::Identity()}},
+                                               {1.0, Pose{Vec3(side * 0.6, 0, 0), Quat::Identity()}}},
+                         Interpolation::kLinear);
+  }
+  Simulation sim(w);
+  int warnings = 0;
+  for (int f = 0; f < 40; ++f) warnings += sim.step().warnings;
+  EXPECT_GT(warnings, 0);
+  EXPECT_TRUE(w.bodies[box].x.allFinite());
+  EXPECT_TRUE(w.bodies[box].q.coeffs().allFinite());
+  EXPECT_LT(std::abs(w.bodies[box].x.x()), 0.1);  // squeezed symmetrically, not shot out
+}
+
+TEST(PositionUpdate, AnimatedPaddlePushesBoxesWithoutOverlap) {
+  World w = test::empty_world();
+  const int floor = test::add_box(w, Vec3(10, 10, 0.5), Vec3(0, 0, -0.5));
+  w.bodies[floor].kind = BodyKind::kStatic;
+  w.assign_mass(w.bodies[floor]);
+  for (int i = 0; i < 5; ++i) test::add_box(w, Vec3(0.25, 0.25, 0.25), Vec3(-1.0 + 0.6 * i, 0.4, 0.25));
+  const int paddle = test::add_box(w, Vec3(0.05, 1.0, 0.3), Vec3(-2.0, 0, 0.3));
+  w.bodies[paddle].kind = BodyKind::kAnimated;
+  w.bodies[paddle].path = 0;
+  w.assign_mass(w.bodies[paddle]);
+  w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(-2.0, 0, 0.3), Quat::Identity()}},
+                                             {3.0, Pose{Vec3(3.0, 0, 0.3), Quat::Identity()}}},
+                       Interpolation::kLinear);
+  Simulation sim(w);
+  for (int f = 1; f <= 90; ++f) {
+    sim.step();
+    const auto overlaps = collision::find_overlaps(w, 1e-6);
+    EXPECT_TRUE(overlaps.empty()) << "frame " << f << ": " << overlaps.size() << " overlapping pairs";
+    EXPECT_NEAR(w.bodies[paddle].x.x(), -2.0 + 5.0 * f / 90.0, 1e-9);  // the paddle keeps to its path
+  }
+  for (int i = 1; i <= 5; ++i) EXPECT_GT(w.bodies[i].x.x(), 3.0);  // all pushed past the paddle's end
+}
+
+// A chain of three sticks hanging from the world, released sideways.
+TEST(PositionUpdate, JointedChainKeepsItsJointsTogether) {
+  World w = test::empty_world();
+  int previous = -1;
+  for (int i = 0; i < 3; ++i) {
+    // Horizontal sticks along x, end to end, from the pivot at the origin.
+    const int s = test::add_box(w, Vec3(0.5, 0.05, 0.05), Vec3(0.5 + i, 0, 0));
+    Joint j;
+    j.body_a = s;
+    j.anchor_a = Vec3(-0.5, 0, 0);
+    if (previous < 0) {
+      j.body_b = -1;
+      j.anchor_b = Vec3::Zero();
+    } else {
+      j.body_b = previous;
+      j.anchor_b = Vec3(0.5, 0, 0);
+    }
+    w.joints.push_back(j);
+    previous = s;
+  }
+  Simulation sim(w);
+  for (int f = 1; f <= 150; ++f) {
+    sim.step();
+    for (const Joint& j : w.joints) {
+      const Body& a = w.bodies[j.body_a];
+      const Vec3 pa = a.x + a.q * j.anchor_a;
+      const Vec3 pb = j.body_b < 0 ? j.anchor_b : w.bodies[j.body_b].x + w.bodies[j.body_b].q * j.anchor_b;
+      ASSERT_LT((pa - pb).norm(), 1e-6) << "frame " << f;
+    }
+  }
+  // It swung: the far end is well below the pivot.
+  EXPECT_LT(w.bodies[2].x.z(), -0.5);
+}
+
+}  // namespace
+}  // namespace oba
