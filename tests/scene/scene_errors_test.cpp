@@ -202,6 +202,24 @@ TEST(SceneErrors, EveryProblemOnItsOwnLine) {
             "t.json:/events/0/radius: must be positive, got -1");
 }
 
+TEST(SceneErrors, SolverSettings) {
+  json s = minimal_scene();
+  s["solver"] = {{"objective", "speed"}, {"rotation_bound", 4}, {"qp_backend", "cplex"}, {"hybrid", {{"c_max", -1}}}};
+  EXPECT_EQ(load_error(s),
+            "t.json:/solver/objective: must be one of diameter, mass, got \"speed\"\n"
+            "t.json:/solver/rotation_bound: must be at most π radians, got 4\n"
+            "t.json:/solver/qp_backend: must be one of oba, clp, got \"cplex\"\n"
+            "t.json:/solver/hybrid/c_max: must be an integer between 0 and 1000000, got -1");
+}
+
+TEST(SceneErrors, ControlCharactersStayOnOneLine) {
+  // A key may hold a newline; the problem must still be one line.
+  EXPECT_EQ(load_error("{\"ev\\nts\": 1, \"bodies\": []}"),
+            "t.json:/ev\\nts: unknown key 'ev\\nts' (allowed: name, description, gravity, frame_time, frames, "
+            "solver, materials, shapes, paths, bodies, joints, events)\n"
+            "t.json:/bodies: a scene needs at least one body");
+}
+
 TEST(SceneErrors, PointerEscapesKeys) {
   json s = minimal_scene();
   s["materials"][0]["a/b~c"] = 1;

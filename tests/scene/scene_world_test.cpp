@@ -39,7 +39,7 @@ TEST(SceneWorld, SettingsAreRead) {
   s["solver"] = {{"objective", "mass"},         {"close_distance", 0.05},    {"slab_width", 0.03},
                  {"rotation_bound", 0.2},       {"overlap_tolerance", 1e-5}, {"contact_tolerance", 2e-3},
                  {"improvement_tolerance", 1e-4}, {"max_position_iterations", 7}, {"acceleration_iterations", 4},
-                 {"hybrid", {{"c_max", 1}, {"v_min", 0.5}}}};
+                 {"restitution_threshold", 0.25}, {"qp_backend", "clp"}, {"hybrid", {{"c_max", 1}, {"v_min", 0.5}}}};
   const World w = load(s);
   EXPECT_EQ(w.name, "t");
   EXPECT_EQ(w.settings.gravity, Vec3(0, -9.81, 0));
@@ -55,6 +55,8 @@ TEST(SceneWorld, SettingsAreRead) {
   EXPECT_EQ(v.improvement_tolerance, 1e-4);
   EXPECT_EQ(v.max_position_iterations, 7);
   EXPECT_EQ(v.acceleration_iterations, 4);
+  EXPECT_EQ(v.restitution_threshold, 0.25);
+  EXPECT_EQ(v.qp_backend, "clp");
   EXPECT_EQ(v.hybrid_max_collisions, 1);
   EXPECT_EQ(v.hybrid_min_velocity, 0.5);
 }

@@ -1,6 +1,35 @@
 #include "oba/scene/diagnostics.h"
 
 namespace oba::scene {
+namespace {
+
+// `text` with control characters written as escapes: keys, names and file
+// names come from the user, and a newline in one (JSON allows "\n" in a key)
+// must not split a problem over two lines (found by fuzz/scene_fuzzer).
+std::string printable(std::string_view text) {
+  static const char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 void Diagnostics::error(std::string_view pointer, std::string_view reason) {
   std::string line = file_;
@@ -8,11 +37,12 @@ void Diagnostics::error(std::string_view pointer, std::string_view reason) {
   line += pointer.empty() ? std::string_view("/") : pointer;
   line += ": ";
   line += reason;
-  lines_.push_back(std::move(line));
+  lines_.push_back(printable(line));
 }
 
 void Diagnostics::error_at(std::size_t line, std::size_t column, std::string_view reason) {
-  lines_.push_back(file_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + std::string(reason));
+  lines_.push_back(printable(file_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                             std::string(reason)));
 }
 
 std::string Diagnostics::message() const {

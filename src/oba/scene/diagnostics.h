@@ -16,7 +16,9 @@ class Diagnostics {
  public:
   explicit Diagnostics(std::string file) : file_(std::move(file)) {}
 
-  // `<file>:<pointer>: <reason>`; the root pointer is the empty string, shown as "/".
+  // `<file>:<pointer>: <reason>`; the root pointer is the empty string, shown
+  // as "/". Control characters are escaped (\n, \t, \r, \xNN) so that each
+  // problem stays on one line.
   void error(std::string_view pointer, std::string_view reason);
   // `<file>:<line>:<column>: <reason>` (both 1-based).
   void error_at(std::size_t line, std::size_t column, std::string_view reason);

@@ -162,7 +162,7 @@ class SceneReader {
     const ObjectReader o(*solver, r.pointer("solver"), d_,
                          {"objective", "close_distance", "slab_width", "rotation_bound", "overlap_tolerance",
                           "contact_tolerance", "improvement_tolerance", "max_position_iterations",
-                          "acceleration_iterations", "hybrid"});
+                          "acceleration_iterations", "restitution_threshold", "qp_backend", "hybrid"});
     if (const std::optional<int> objective = o.choice("objective", {"diameter", "mass"}, false)) {
       v.objective = *objective == 0 ? PositionObjective::kDiameterWeighted : PositionObjective::kMassWeighted;
     }
@@ -170,13 +170,17 @@ class SceneReader {
     v.slab_width = o.number_or("slab_width", v.slab_width, Range::kPositive);
     v.rotation_bound = o.number_or("rotation_bound", v.rotation_bound, Range::kPositive);
     if (v.rotation_bound > std::numbers::pi) {
-      d_.error(o.pointer("rotation_bound"), "must be at most π radians, got " + std::to_string(v.rotation_bound));
+      d_.error(o.pointer("rotation_bound"), "must be at most π radians, got " + scene::describe(Json(v.rotation_bound)));
     }
     v.overlap_tolerance = o.number_or("overlap_tolerance", v.overlap_tolerance, Range::kNonNegative);
     v.contact_tolerance = o.number_or("contact_tolerance", v.contact_tolerance, Range::kPositive);
     v.improvement_tolerance = o.number_or("improvement_tolerance", v.improvement_tolerance, Range::kPositive);
     v.max_position_iterations = o.int_or("max_position_iterations", v.max_position_iterations, 1, 1000000);
     v.acceleration_iterations = o.int_or("acceleration_iterations", v.acceleration_iterations, 1, 1000);
+    v.restitution_threshold = o.number_or("restitution_threshold", v.restitution_threshold, Range::kNonNegative);
+    if (const std::optional<int> backend = o.choice("qp_backend", {"oba", "clp"}, false)) {
+      v.qp_backend = *backend == 0 ? "oba" : "clp";
+    }
     if (const Json* hybrid = o.get("hybrid")) {
       const ObjectReader h(*hybrid, o.pointer("hybrid"), d_, {"c_max", "v_min"});
       v.hybrid_max_collisions = h.int_or("c_max", v.hybrid_max_collisions, 0, 1000000);
