@@ -12,6 +12,6 @@ oba_add_test(sim_tests
 # Minutes-long runs (CTest label "long"): the issue's 50 piles of 20 to 100
 # bodies, and the paper's Stack at rest.
 oba_add_test(sim_long_tests
-  SOURCES random_piles_long_test.cpp stack_long_test.cpp
+  SOURCES random_piles_long_test.cpp stack_long_test.cpp pendulum_long_test.cpp
   LIBS oba_sim oba_scene
   LABELS long)
