@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   oba::cli::add_info_command(app, exit_code);
   oba::cli::add_validate_command(app, exit_code);
   oba::cli::add_contacts_command(app, exit_code);
+  oba::cli::add_qp_command(app, exit_code);
   oba::cli::add_view_command(app, exit_code);
   oba::cli::add_render_command(app, exit_code);
   oba::cli::add_bench_command(app, exit_code);
