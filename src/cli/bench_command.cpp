@@ -11,6 +11,7 @@
 // ten frames"), and --qp-log FILE records every QP the stages solve
 // (sim/qp_log.h) as CSV.
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -63,6 +64,9 @@ struct Measured {
   int frames = 0;
   double close_pairs = 0, collisions = 0, contacts = 0, seconds = 0, qps = 0, rollbacks = 0;
   double position_seconds = 0, momentum_seconds = 0, acceleration_seconds = 0;
+  // Processor time of the whole run per frame (std::clock), which other
+  // processes sharing the machine do not inflate as they do the wall clock.
+  double cpu_seconds = 0;
   int warnings = 0;
 };
 
@@ -136,16 +140,16 @@ void release_due(World& world, Simulation& sim, Release& r) {
   sim.reset_caches();
 }
 
-bool write_qp_log(const std::string& path, const QpLog& log) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) return false;
-  std::fprintf(f, "frame,stage,variables,constraints,pairs,iterations,seconds,status\n");
+// Appends the log's records to `f` and empties the log, after every frame,
+// so that a long experiment stopped early still leaves its QPs.
+void flush_qp_log(std::FILE* f, QpLog& log) {
   static constexpr const char* kStage[] = {"position", "momentum", "acceleration"};
   for (const QpRecord& q : log.records) {
     std::fprintf(f, "%d,%s,%d,%d,%d,%d,%.9g,%s\n", q.frame, kStage[static_cast<int>(q.stage)], q.variables,
                  q.constraints, q.pairs, q.iterations, q.seconds, std::string(qp::to_string(q.status)).c_str());
   }
-  return std::fclose(f) == 0;
+  std::fflush(f);
+  log.records.clear();
 }
 
 Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
@@ -171,10 +175,18 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   const int frames = frames_override >= 0 ? frames_override : world.settings.frames;
   Simulation sim(world);
   QpLog log;
-  if (!opt.qp_log.empty()) sim.set_qp_log(&log);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> qp_file(nullptr, &std::fclose);
+  if (!opt.qp_log.empty()) {
+    qp_file.reset(std::fopen(opt.qp_log.c_str(), "wb"));
+    if (!qp_file) return Error{opt.qp_log + ": cannot write"};
+    std::fprintf(qp_file.get(), "frame,stage,variables,constraints,pairs,iterations,seconds,status\n");
+    sim.set_qp_log(&log);
+  }
+  const std::clock_t cpu_start = std::clock();
   while (m.frames < frames && !interrupt_requested()) {
     if (release.every > 0) release_due(world, sim, release);
     const FrameStats s = sim.step();
+    if (qp_file) flush_qp_log(qp_file.get(), log);
     ++m.frames;
     m.close_pairs += s.close_pairs;
     m.collisions += s.collisions;
@@ -186,18 +198,18 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
     m.momentum_seconds += s.momentum_seconds;
     m.acceleration_seconds += s.acceleration_seconds;
     m.warnings += s.warnings;
-    if (!quiet && m.frames % 50 == 0)
+    if (!quiet && m.frames % 10 == 0)
       std::fprintf(stderr, "  %s: frame %d/%d, %.1f ms/frame\n", m.scene.c_str(), m.frames, frames,
                    1e3 * m.seconds / m.frames);
   }
+  m.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   if (m.frames > 0) {
     const double n = m.frames;
     for (double* v : {&m.close_pairs, &m.collisions, &m.contacts, &m.seconds, &m.qps, &m.position_seconds,
-                      &m.momentum_seconds, &m.acceleration_seconds})
+                      &m.momentum_seconds, &m.acceleration_seconds, &m.cpu_seconds})
       *v /= n;
     m.rollbacks = 100.0 * m.rollbacks / n;  // rollbacks per 100 frames
   }
-  if (!opt.qp_log.empty() && !write_qp_log(opt.qp_log, log)) return Error{opt.qp_log + ": cannot write"};
   return m;
 }
 
@@ -216,8 +228,8 @@ std::string solids_cell(const Measured& m) {
 std::string markdown(const std::vector<Measured>& rows) {
   std::ostringstream md;
   md << "| scene | #solids | close pairs/fr. | collisions/fr. | contacts/fr. | #frames | ms/fr. "
-        "| avg. #qp/fr. | rollbacks [%] | position / momentum / acceleration ms/fr. |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "| avg. #qp/fr. | rollbacks [%] | position / momentum / acceleration ms/fr. | CPU ms/fr. |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Measured& m : rows) {
     const PaperRow* p = paper_row(m.scene);
     auto cell = [&](const std::string& ours, const std::string& theirs) {
@@ -232,7 +244,8 @@ std::string markdown(const std::vector<Measured>& rows) {
        << " | " << cell(fmt("%.2f", m.qps), p ? fmt("%.1f", p->qps) : "")
        << " | " << cell(fmt("%.2f", m.rollbacks), p ? fmt("%.2f", p->rollbacks_percent) : "")
        << " | " << fmt("%.1f", 1e3 * m.position_seconds) << " / " << fmt("%.1f", 1e3 * m.momentum_seconds)
-       << " / " << fmt("%.1f", 1e3 * m.acceleration_seconds) << " |\n";
+       << " / " << fmt("%.1f", 1e3 * m.acceleration_seconds) << " | " << fmt("%.1f", 1e3 * m.cpu_seconds)
+       << " |\n";
   }
   md << "\nEach cell: oba (the paper's Table 2: 450 MHz Pentium II, Java, CPLEX 7; hourglass 933 MHz "
         "Pentium III, C++). Rollbacks: per 100 frames.\n";
@@ -242,14 +255,14 @@ std::string markdown(const std::vector<Measured>& rows) {
 std::string csv(const std::vector<Measured>& rows) {
   std::ostringstream c;
   c << "scene,solids,parts,close_pairs,collisions,contacts,frames,seconds,qps,rollbacks_percent,"
-       "position_seconds,momentum_seconds,acceleration_seconds,warnings,paper_close_pairs,paper_collisions,"
+       "position_seconds,momentum_seconds,acceleration_seconds,cpu_seconds,warnings,paper_close_pairs,paper_collisions,"
        "paper_contacts,paper_frames,paper_seconds,paper_qps,paper_rollbacks_percent\n";
   for (const Measured& m : rows) {
     c << m.scene << ',' << m.solids << ',' << m.parts << ',' << fmt("%.17g", m.close_pairs) << ','
       << fmt("%.17g", m.collisions) << ',' << fmt("%.17g", m.contacts) << ',' << m.frames << ','
       << fmt("%.17g", m.seconds) << ',' << fmt("%.17g", m.qps) << ',' << fmt("%.17g", m.rollbacks) << ','
       << fmt("%.17g", m.position_seconds) << ',' << fmt("%.17g", m.momentum_seconds) << ','
-      << fmt("%.17g", m.acceleration_seconds) << ',' << m.warnings;
+      << fmt("%.17g", m.acceleration_seconds) << ',' << fmt("%.17g", m.cpu_seconds) << ',' << m.warnings;
     if (const PaperRow* p = paper_row(m.scene)) {
       c << ',' << p->close_pairs << ',' << p->collisions << ',' << p->contacts << ',' << p->frames << ','
         << p->seconds << ',' << p->qps << ',' << p->rollbacks_percent;

@@ -8,14 +8,18 @@ if (!exists("in")) in = 'out/efficiency/qps.csv'
 if (!exists("out")) out = 'docs/images/figure9.svg'
 set datafile separator ','
 # Position QPs with at least one close pair; everything else is skipped.
-lx(c) = (strcol(2) eq 'position' && column(5) > 0) ? log(column(5)) : NaN
-ly(c) = (strcol(2) eq 'position' && column(5) > 0) ? log(column(7)) : NaN
+# The fit uses the QPs solved to optimality: one stopped by the solver's
+# iteration limit measures the limit, not the problem (they are drawn apart).
+pos(c) = strcol(2) eq 'position' && column(5) > 0
+ok(c) = pos(0) && strcol(8) eq 'optimal'
+lx(c) = ok(0) ? log(column(5)) : NaN
+ly(c) = ok(0) ? log(column(7)) : NaN
 f(x) = la + b * x
 la = -10; b = 1
 set fit quiet
 set fit logfile '/dev/null'
 fit f(x) in using (lx(0)):(ly(0)) via la, b
-set terminal svg size 720,480 dynamic font 'Helvetica,13'
+if (out[strlen(out)-3:] eq 'png') { set terminal pngcairo size 900,600 font 'Helvetica,12' } else { set terminal svg size 720,480 dynamic font 'Helvetica,13' }
 set output out
 set logscale xy
 set xlabel 'close pairs n'
@@ -23,6 +27,7 @@ set ylabel 'seconds per position QP'
 set key top left
 set grid
 set title sprintf('Position update, one QP vs close pairs: t = %.2g n^{%.2f}', exp(la), b)
-plot in using ((strcol(2) eq 'position' && column(5) > 0) ? column(5) : NaN):7 skip 1 with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'QP (efficiency experiment)', \
+plot in using (ok(0) ? column(5) : NaN):7 skip 1 with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'position QP, optimal', \
+     in using ((pos(0) && !ok(0)) ? column(5) : NaN):7 skip 1 with points pt 6 ps 0.6 lc rgb '#999999' title 'position QP, stopped (iteration limit)', \
      exp(la) * x**b with lines lw 2 lc rgb '#d62728' title sprintf('fit, exponent %.2f', b)
 print sprintf('exponent %.3f, a = %.3g', b, exp(la))
