@@ -7,6 +7,7 @@ oba_add_test(sim_tests
     position_update_test.cpp
     random_scenes_test.cpp
     settling_test.cpp
+    qp_log_test.cpp
   LIBS oba_sim)
 
 # Minutes-long runs (CTest label "long"): the issue's 50 piles of 20 to 100
