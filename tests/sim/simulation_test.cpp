@@ -46,6 +46,15 @@ TEST(Simulation, AnimatedBodiesFollowTheirPath) {
   EXPECT_NEAR(w.bodies[i].velocity().x(), 3.0, 1e-6);
 }
 
+TEST(AnimatedPath, VelocityAtTheFirstKeyIsTheFullRate) {
+  const AnimatedPath path(std::vector<Keyframe>{{0.0, Pose{Vec3::Zero(), Quat::Identity()}},
+                                                {2.0, Pose{Vec3(4, 0, 0), Quat(Eigen::AngleAxisd(1.0, Vec3::UnitZ()))}}},
+                          Interpolation::kLinear);
+  const PathSample s = path.sample(0.0);
+  EXPECT_NEAR(s.velocity.x(), 2.0, 1e-6);
+  EXPECT_NEAR(s.angular_velocity.z(), 0.5, 1e-6);
+}
+
 TEST(Simulation, BlastPushesBodiesInsideItsRadiusAway) {
   World w = test::empty_world(Vec3::Zero());
   const int near = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(1, 0, 0));

@@ -41,11 +41,12 @@ PathSample AnimatedPath::sample(double t) const {
   if (keys_.size() < 2 || t < keys_.front().time || t >= keys_.back().time) return out;
   // Velocities by a central difference small against any key interval; the
   // position update needs only the pose, the contact stages these rates.
+  // One-sided at the first key, where the path holds still before it.
   const double h = 1e-6 * std::max(1.0, keys_.back().time - keys_.front().time);
-  const Pose before = pose_at(t - h), after = pose_at(t + h);
-  out.velocity = (after.position - before.position) / (2.0 * h);
-  out.angular_velocity =
-      rotation_vector_from_quat(after.orientation * before.orientation.conjugate()) / (2.0 * h);
+  const double t0 = std::max(keys_.front().time, t - h), t1 = t + h;
+  const Pose before = pose_at(t0), after = pose_at(t1);
+  out.velocity = (after.position - before.position) / (t1 - t0);
+  out.angular_velocity = rotation_vector_from_quat(after.orientation * before.orientation.conjugate()) / (t1 - t0);
   return out;
 }
 
