@@ -16,7 +16,7 @@ function(oba_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-foreach(area geometry collision qp world scene io sim cli viewer)
+foreach(area geometry collision qp world scene io sim scenes cli viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -19,10 +19,13 @@
 #include "oba/io/checkpoint.h"
 #include "oba/io/gltf_recorder.h"
 #include "oba/io/stats_reader.h"
+#include "oba/io/csv.h"
 #include "oba/io/stats_writer.h"
+#include "oba/io/stream_file.h"
 #include "oba/io/trajectory_reader.h"
 #include "oba/io/trajectory_writer.h"
 #include "oba/scene/scene_loader.h"
+#include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
 #include "progress.h"
 
@@ -40,7 +43,30 @@ struct RunOptions {
   int glb_every = 300;
   int checkpoint_every = 0;
   bool quiet = false;
+  bool contacts = false;
+  std::string dump_qp;
 };
+
+// contacts.csv: every contact point of every frame, for the viewer
+// (docs/outputs.md): frame,body_a,body_b,px,py,pz,nx,ny,nz in scene axes.
+std::string contact_rows(const World& world, const std::vector<collision::Contact>& contacts) {
+  std::string text;
+  for (const collision::Contact& c : contacts) {
+    csv::append_integer(text, world.frame);
+    for (int body : {c.body_a, c.body_b}) {
+      text += ',';
+      csv::append_field(text, world.bodies[static_cast<size_t>(body)].name);
+    }
+    for (const Vec3* v : {&c.point, &c.n}) {
+      for (int k = 0; k < 3; ++k) {
+        text += ',';
+        csv::append_number(text, (*v)[k]);
+      }
+    }
+    text += '\n';
+  }
+  return text;
+}
 
 int fail(const std::string& what, const std::string& why, int code) {
   std::fprintf(stderr, "oba run: %s: %s\n", what.c_str(), why.c_str());
@@ -167,6 +193,23 @@ int run(const RunOptions& opt) {
   };
   const std::string scene_abs = std::filesystem::absolute(scene).string();
 
+  std::optional<StreamFile> contacts_file;
+  if (opt.contacts) {
+    auto f = StreamFile::create(out / "contacts.csv");
+    if (!f.ok()) return fail("contacts", f.error(), kExitFailure);
+    contacts_file.emplace(std::move(f).value());
+    if (auto r = contacts_file->append("frame,body_a,body_b,px,py,pz,nx,ny,nz\n"); !r.ok()) {
+      return fail("contacts", r.error(), kExitFailure);
+    }
+  }
+  QpLog qp_log;
+  if (!opt.dump_qp.empty()) {
+    std::filesystem::create_directories(opt.dump_qp, ec);
+    if (ec) return fail(opt.dump_qp, ec.message(), kExitFailure);
+    qp_log.dump_dir = opt.dump_qp;
+    sim.set_qp_log(&qp_log);
+  }
+
   install_interrupt_handler();
   Progress progress(frames, opt.progress_every, opt.quiet);
   int done = world.frame;
@@ -177,6 +220,12 @@ int run(const RunOptions& opt) {
     if (auto r = outputs->trajectory.write_frame(world); !r.ok()) return fail("trajectory", r.error(), kExitFailure);
     const auto values = s.values();
     if (auto r = outputs->stats.write_row(values); !r.ok()) return fail("statistics", r.error(), kExitFailure);
+    if (contacts_file) {
+      if (auto r = contacts_file->append(contact_rows(world, sim.contacts())); !r.ok()) {
+        return fail("contacts", r.error(), kExitFailure);
+      }
+    }
+    qp_log.records.clear();  // only the dump is kept
     // Rewrite the animation now and then, so that even a killed run leaves
     // a valid .glb of its earlier frames (each write is atomic).
     if (opt.glb_every > 0 && done % opt.glb_every == 0 && done < frames && !write_glb()) return kExitFailure;
@@ -226,6 +275,10 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->excludes("--out")
       ->excludes("--checkpoint-every");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress output");
+  cmd->add_flag("--contacts", opt->contacts,
+                "Also write contacts.csv: every contact point and normal of every frame (for oba view)");
+  cmd->add_option("--dump-qp", opt->dump_qp,
+                  "Write every QP of every stage into this folder as QPS files (replay with oba qp solve)");
   cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
 }
 

@@ -4,7 +4,3 @@ oba_add_test(cli_tests
   LIBS oba_io)
 target_compile_definitions(cli_tests PRIVATE OBA_EXE="$<TARGET_FILE:oba>")
 add_dependencies(cli_tests oba)
-
-# The paper's scenes (tests/scenes) are added from here because the area list
-# in tests/CMakeLists.txt does not name "scenes".
-add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../scenes ${CMAKE_CURRENT_BINARY_DIR}/../scenes)

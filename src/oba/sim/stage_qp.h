@@ -9,16 +9,18 @@ namespace oba {
 // The stages need the solution itself, not only its objective, to the
 // precision of the geometry: an interior-point solution that stops at a
 // duality gap ε leaves an active row slack by about ε / (its multiplier),
-// and resting contacts have tiny multipliers in the position QP. A body at
-// rest then creeps by that slack every frame. Hence tolerances far tighter
-// than the QP layer's defaults; the gap's, 1e-13, is about where the
-// interior-point iterates stop improving on these problems (at 1e-14 some
-// resting stacks end at the iteration limit).
+// and resting contacts have tiny multipliers, so a body at rest would creep
+// by that slack every frame. Hence tolerances far tighter than the QP
+// layer's defaults, then polishing. On large position QPs the iterates can
+// stall short of such tolerances; the iteration cap keeps that cheap, and
+// solve_polished accepts a stalled solve that polishing, or the default
+// accuracy, vouches for.
 inline qp::Settings stage_qp_settings() {
   qp::Settings s;
   s.eps_primal = 1e-12;
   s.eps_dual = 1e-12;
   s.eps_gap = 1e-13;
+  s.max_iterations = 60;
   return s;
 }
 
@@ -26,6 +28,17 @@ inline qp::Settings stage_qp_settings() {
 // resting contacts hold bodies exactly where they are.
 inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem) {
   qp::Result result = solver.solve(problem);
+  if (result.status == qp::Status::IterationLimit) {
+    // Stalled near the optimum: take it if polishing confirms it, or if it
+    // meets the QP layer's default accuracy.
+    const qp::Settings usual;
+    const qp::Residuals& r = result.residuals;
+    const bool accurate = r.primal_relative <= usual.eps_primal && r.dual_relative <= usual.eps_dual &&
+                          r.gap_relative <= usual.eps_gap;
+    result.status = qp::Status::Optimal;
+    if (!qp::polish(problem, result) && !accurate) result.status = qp::Status::IterationLimit;
+    return result;
+  }
   qp::polish(problem, result);
   return result;
 }
