@@ -16,8 +16,8 @@ function(oba_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-foreach(area geometry collision qp world scene io sim scenes cli viewer)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+# One folder per layer (the world types are tested through geometry and
+# sim), then the paper's scenes, the command and the viewer.
+foreach(area geometry collision qp scene io sim scenes cli viewer)
+  add_subdirectory(${area})
 endforeach()
