@@ -181,7 +181,7 @@ int run(const RunOptions& opt) {
   }
 
   Simulation sim(world);
-  // After the constructor, which starts accelerations as gravity.
+  // After the constructor, whose starting accelerations the checkpoint replaces.
   if (checkpoint) {
     if (auto r = restore_checkpoint(*checkpoint, world); !r.ok()) return fail("resume", r.error(), kExitBadInput);
   }
