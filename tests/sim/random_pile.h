@@ -21,19 +21,6 @@ inline int add_static_box(World& w, const Vec3& half, const Vec3& x) {
   return i;
 }
 
-inline int add_body(World& w, Shape shape, const Vec3& x, const Quat& q) {
-  w.shapes.push_back(std::move(shape));
-  Body b;
-  b.name = "body" + std::to_string(w.bodies.size());
-  b.shape = static_cast<int>(w.shapes.size()) - 1;
-  b.material = 0;
-  b.x = x;
-  b.q = q;
-  w.assign_mass(b);
-  w.bodies.push_back(b);
-  return static_cast<int>(w.bodies.size()) - 1;
-}
-
 // A 4 x 4 m container with a floor and four walls, and `count` bodies of
 // random kinds on a grid of cells above it, so that none overlap at the start.
 inline World random_pile(int seed, int count) {
