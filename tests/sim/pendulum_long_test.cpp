@@ -28,12 +28,7 @@ TEST(PendulumLong, SixSticksSwingWithoutStretching) {
   Simulation sim(w);
   for (int f = 1; f <= 1000; ++f) {
     sim.step();
-    for (const Joint& j : w.joints) {
-      const Body& a = w.bodies[j.body_a];
-      const Vec3 pa = a.x + a.q * j.anchor_a;
-      const Vec3 pb = j.body_b < 0 ? j.anchor_b : w.bodies[j.body_b].x + w.bodies[j.body_b].q * j.anchor_b;
-      ASSERT_LT((pa - pb).norm(), 1e-6) << "frame " << f;
-    }
+    for (const Joint& j : w.joints) ASSERT_LT(w.joint_gap(j).norm(), 1e-6) << "frame " << f;
   }
 }
 

@@ -102,15 +102,9 @@ int PositionUpdate::detect(const World& world, const std::vector<double>& reach,
   // A joint's common point that came apart (linearisation of (26)) counts
   // like an overlap: the loop goes on until it is closed.
   for (const Joint& j : world.joints) {
-    const Body& a = world.bodies[static_cast<size_t>(j.body_a)];
-    Vec3 gap = a.x + a.q * j.anchor_a - j.anchor_b;
-    double size = world.shape_of(a).diameter();
-    if (j.body_b >= 0) {
-      const Body& b = world.bodies[static_cast<size_t>(j.body_b)];
-      gap = a.x + a.q * j.anchor_a - (b.x + b.q * j.anchor_b);
-      size = std::min(size, world.shape_of(b).diameter());
-    }
-    max_excess = std::max(max_excess, gap.norm() - kJointTolerance * s.overlap_tolerance * size);
+    double size = world.shape_of(world.bodies[static_cast<size_t>(j.body_a)]).diameter();
+    if (j.body_b >= 0) size = std::min(size, world.shape_of(world.bodies[static_cast<size_t>(j.body_b)]).diameter());
+    max_excess = std::max(max_excess, world.joint_gap(j).norm() - kJointTolerance * s.overlap_tolerance * size);
   }
   return added;
 }

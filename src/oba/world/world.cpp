@@ -17,6 +17,14 @@ void World::assign_mass(Body& body) const {
   body.inv_inertia = m.inertia.inverse();
 }
 
+Vec3 World::joint_gap(const Joint& j) const {
+  const Body& a = bodies[static_cast<size_t>(j.body_a)];
+  const Vec3 on_a = a.x + a.q * j.anchor_a;
+  if (j.body_b < 0) return on_a - j.anchor_b;
+  const Body& b = bodies[static_cast<size_t>(j.body_b)];
+  return on_a - (b.x + b.q * j.anchor_b);
+}
+
 double World::kinetic_energy() const {
   double e = 0.0;
   for (const Body& b : bodies) e += b.kinetic_energy();

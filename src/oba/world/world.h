@@ -34,6 +34,10 @@ struct World {
   // (zero inverses for static and animated bodies: infinite mass).
   void assign_mass(Body& body) const;
 
+  // How far a joint's common point has come apart: A's point minus B's (or
+  // minus the world point), zero when the joint holds exactly.
+  Vec3 joint_gap(const Joint& j) const;
+
   double kinetic_energy() const;
   // Potential energy -m g·x summed over the dynamic bodies.
   double potential_energy() const;
