@@ -45,6 +45,9 @@ struct RunOptions {
   bool quiet = false;
   bool contacts = false;
   std::string dump_qp;
+  // The hybrid's settings over the scene's (section 3.5), when given.
+  std::optional<int> c_max;
+  std::optional<double> v_min;
 };
 
 // contacts.csv: every contact point of every frame, for the viewer
@@ -159,6 +162,8 @@ int run(const RunOptions& opt) {
     return kExitBadInput;
   }
   World world = std::move(loaded).value();
+  if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
+  if (opt.v_min) world.settings.solver.hybrid_min_velocity = *opt.v_min;
   const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;
 
   std::error_code ec;
@@ -279,6 +284,19 @@ void add_run_command(CLI::App& app, int& exit_code) {
                 "Also write contacts.csv: every contact point and normal of every frame (for oba view)");
   cmd->add_option("--dump-qp", opt->dump_qp,
                   "Write every QP of every stage into this folder as QPS files (replay with oba qp solve)");
+  // A resumed run reads its settings from the scene file alone, so the
+  // overrides cannot take part in a checkpointed run.
+  cmd->add_option("--c-max", opt->c_max,
+                  "Hybrid: collisions per pair of bodies and frame resolved by retroactive detection "
+                  "(0: pure OBA; overrides the scene's solver.hybrid.c_max)")
+      ->check(CLI::Range(0, 1000000))
+      ->excludes("--resume")
+      ->excludes("--checkpoint-every");
+  cmd->add_option("--v-min", opt->v_min,
+                  "Hybrid: slower collisions (m/s) are left to OBA (overrides the scene's solver.hybrid.v_min)")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes("--resume")
+      ->excludes("--checkpoint-every");
   cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
 }
 

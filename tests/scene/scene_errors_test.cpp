@@ -204,10 +204,12 @@ TEST(SceneErrors, EveryProblemOnItsOwnLine) {
 
 TEST(SceneErrors, SolverSettings) {
   json s = minimal_scene();
-  s["solver"] = {{"objective", "speed"}, {"rotation_bound", 4}, {"qp_backend", "cplex"}, {"hybrid", {{"c_max", -1}}}};
+  s["solver"] = {{"objective", "speed"}, {"rotation_bound", 4}, {"look_ahead", 1}, {"qp_backend", "cplex"},
+                 {"hybrid", {{"c_max", -1}}}};
   EXPECT_EQ(load_error(s),
             "t.json:/solver/objective: must be one of diameter, mass, got \"speed\"\n"
             "t.json:/solver/rotation_bound: must be at most π radians, got 4\n"
+            "t.json:/solver/look_ahead: must be true or false, got 1\n"
             "t.json:/solver/qp_backend: must be one of oba, clp, got \"cplex\"\n"
             "t.json:/solver/hybrid/c_max: must be an integer between 0 and 1000000, got -1");
 }

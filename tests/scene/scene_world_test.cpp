@@ -39,7 +39,8 @@ TEST(SceneWorld, SettingsAreRead) {
   s["solver"] = {{"objective", "mass"},         {"close_distance", 0.05},    {"slab_width", 0.03},
                  {"rotation_bound", 0.2},       {"overlap_tolerance", 1e-5}, {"contact_tolerance", 2e-3},
                  {"improvement_tolerance", 1e-4}, {"max_position_iterations", 7}, {"acceleration_iterations", 4},
-                 {"restitution_threshold", 0.25}, {"qp_backend", "clp"}, {"hybrid", {{"c_max", 1}, {"v_min", 0.5}}}};
+                 {"restitution_threshold", 0.25}, {"qp_backend", "clp"}, {"hybrid", {{"c_max", 1}, {"v_min", 0.5}}},
+                 {"look_ahead", false}};
   const World w = load(s);
   EXPECT_EQ(w.name, "t");
   EXPECT_EQ(w.settings.gravity, Vec3(0, -9.81, 0));
@@ -59,6 +60,7 @@ TEST(SceneWorld, SettingsAreRead) {
   EXPECT_EQ(v.qp_backend, "clp");
   EXPECT_EQ(v.hybrid_max_collisions, 1);
   EXPECT_EQ(v.hybrid_min_velocity, 0.5);
+  EXPECT_FALSE(v.look_ahead);
 }
 
 TEST(SceneWorld, DefaultsAreThePapers) {

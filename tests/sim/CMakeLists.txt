@@ -8,11 +8,13 @@ oba_add_test(sim_tests
     random_scenes_test.cpp
     settling_test.cpp
     qp_log_test.cpp
+    hybrid_test.cpp
+    pendulum_test.cpp
   LIBS oba_sim)
 
 # Minutes-long runs (CTest label "long"): the issue's 50 piles of 20 to 100
 # bodies, and the paper's Stack at rest.
 oba_add_test(sim_long_tests
-  SOURCES random_piles_long_test.cpp stack_long_test.cpp pendulum_long_test.cpp
+  SOURCES random_piles_long_test.cpp stack_long_test.cpp
   LIBS oba_sim oba_scene
   LABELS long)

@@ -77,12 +77,11 @@ TEST(Settling, TumblingBodyOnTheFloorOnlyLosesEnergy) {
     sim.step();
     expect_no_overlap(w, f);
     const double now = w.kinetic_energy() + w.potential_energy();
-    // The impulses never add energy (tested exactly elsewhere); the position
-    // update can: projecting a landing body's target out of the floor may
-    // leave it a few 1e-5 m higher than the lowest pose it passed through
-    // (docs/position-update.md). Allow 1e-3 of the energy for that.
-    EXPECT_LE(now, energy + 1e-3 * std::abs(energy)) << "frame " << f;
-    energy = std::min(energy, now);
+    // Neither the impulses nor, through the energy guard, the position
+    // update's projection out of the floor add energy
+    // (docs/contact-response.md); rounding aside.
+    EXPECT_LE(now, energy + 1e-9 * std::abs(energy)) << "frame " << f;
+    energy = now;
   }
 }
 

@@ -231,6 +231,16 @@ int ObjectReader::int_or(std::string_view key, int fallback, int min, int max) c
   return read_int(*v, pointer(key), min, max, diagnostics_).value_or(fallback);
 }
 
+bool ObjectReader::bool_or(std::string_view key, bool fallback) const {
+  const Json* v = get(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_boolean()) {
+    diagnostics_.error(pointer(key), "must be true or false, got " + describe(*v));
+    return fallback;
+  }
+  return v->get<bool>();
+}
+
 Vec3 ObjectReader::vec3_or(std::string_view key, const Vec3& fallback, Range range) const {
   const Json* v = get(key);
   if (v == nullptr) return fallback;

@@ -68,6 +68,7 @@ class ObjectReader {
   // problem is reported, so no world is built from it).
   double number_or(std::string_view key, double fallback, Range range) const;
   int int_or(std::string_view key, int fallback, int min, int max) const;
+  bool bool_or(std::string_view key, bool fallback) const;
   Vec3 vec3_or(std::string_view key, const Vec3& fallback, Range range) const;
   Quat orientation_or(std::string_view key, const Quat& fallback) const;
 

@@ -5,5 +5,6 @@ add_library(oba_sim STATIC
   response_bodies.cpp
   momentum_update.cpp
   acceleration_update.cpp
+  retroactive_detection.cpp
   simulation.cpp)
 target_link_libraries(oba_sim PUBLIC oba_world oba_collision oba_qp)

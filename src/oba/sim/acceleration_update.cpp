@@ -10,6 +10,10 @@
 namespace oba {
 namespace {
 
+// Contacts receding slower than this (m/s) are static: the momentum QP
+// leaves them at v⁺ = 0 to its tolerance, orders of magnitude below.
+constexpr double kStaticVelocity = 1e-6;
+
 Vec3 point_velocity(const Body& b, const Vec3& point) {
   return b.velocity() + b.angular_velocity().cross(point - b.x);
 }
@@ -117,7 +121,7 @@ void AccelerationUpdate::build(const World& world, std::span<const collision::Co
   builder_.build(problem_);
 }
 
-AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const collision::Contact> contacts) {
+AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const collision::Contact> all_contacts) {
   const auto start = std::chrono::steady_clock::now();
   AccelerationUpdateStats stats;
   const double dt = world.settings.frame_time;
@@ -126,7 +130,19 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     b.a = world.settings.gravity;
     b.alpha = Vec3::Zero();
   }
-  bodies_.collect(world, contacts);
+  // Only static contacts (v⁺ = 0) carry forces (section 3.2.2). A receding
+  // contact that kept its cone would be held back to halt within the frame
+  // (its tip below): the body would rise by ½ v⁺ Δt at no cost of kinetic
+  // energy, and a slowly receding body would gain energy every frame.
+  static_contacts_.clear();
+  for (const collision::Contact& c : all_contacts) {
+    Vec3 rel = Vec3::Zero();
+    if (c.body_b >= 0) rel += point_velocity(world.bodies[static_cast<size_t>(c.body_b)], c.point);
+    if (c.body_a >= 0) rel -= point_velocity(world.bodies[static_cast<size_t>(c.body_a)], c.point);
+    if (c.n.dot(rel) <= kStaticVelocity) static_contacts_.push_back(c);
+  }
+  const std::span<const collision::Contact> contacts = static_contacts_;
+  bodies_.collect(world, contacts, world.joints);
   contact_accel_.assign(contacts.size(), Vec3::Zero());
   if (bodies_.bodies().empty()) return stats;
 

@@ -49,14 +49,15 @@ class AccelerationUpdate {
  public:
   explicit AccelerationUpdate(qp::Backend backend);
 
-  // Sets a and α of every dynamic body: from the QP for those in contact,
-  // gravity alone for the others.
+  // Sets a and α of every dynamic body: from the QP for those in static
+  // contact (v⁺ = 0, section 3.2.2) or linked by joints, gravity alone for
+  // the others. Receding contacts carry no force.
   AccelerationUpdateStats apply(World& world, std::span<const collision::Contact> contacts);
 
   // Whether body b had variables in the last QP (touched by a contact or joint).
   bool in_last_qp(int body) const { return bodies_.variable(body) >= 0; }
 
-  // The relative contact accelerations a(q) of the last solve.
+  // The relative contact accelerations a(q) of the last solve, per static contact.
   const std::vector<Vec3>& contact_accelerations() const { return contact_accel_; }
 
   // Records every QP solved from now on into `log` (nullptr: none).
@@ -70,6 +71,7 @@ class AccelerationUpdate {
   qp::ProblemBuilder builder_;
   qp::Problem problem_;
   ResponseBodies bodies_;
+  std::vector<collision::Contact> static_contacts_;  // those of the last call's contacts that carry force
   std::vector<Vec3> tips_;         // â(q) per contact
   std::vector<double> friction_;   // μ per contact
   std::vector<int> contact_var_;   // first variable of a(q) per contact

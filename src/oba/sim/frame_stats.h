@@ -25,18 +25,22 @@ struct FrameStats {
   double kinetic_energy = 0.0;
   double potential_energy = 0.0;
   int warnings = 0;             // recoveries (infeasible positions, non-finite state)
+  int energy_limited = 0;       // groups of bodies whose velocities the energy guard scaled
+  int rd_events = 0;            // collisions resolved by the hybrid's retroactive detection
+  double rd_seconds = 0.0;      // wall-clock time of retroactive detection
 
-  static constexpr std::array<std::string_view, 16> kColumns = {
+  static constexpr std::array<std::string_view, 19> kColumns = {
       "frame", "time", "seconds", "close_pairs", "critical_vertices", "collisions", "contacts", "qps",
       "rollbacks", "position_iterations", "position_seconds", "momentum_seconds", "acceleration_seconds",
-      "kinetic_energy", "potential_energy", "warnings"};
+      "kinetic_energy", "potential_energy", "warnings", "energy_limited", "rd_events", "rd_seconds"};
 
   std::array<double, kColumns.size()> values() const {
     return {static_cast<double>(frame), time, seconds, static_cast<double>(close_pairs),
             static_cast<double>(critical_vertices), static_cast<double>(collisions),
             static_cast<double>(contacts), static_cast<double>(qps), static_cast<double>(rollbacks),
             static_cast<double>(position_iterations), position_seconds, momentum_seconds,
-            acceleration_seconds, kinetic_energy, potential_energy, static_cast<double>(warnings)};
+            acceleration_seconds, kinetic_energy, potential_energy, static_cast<double>(warnings),
+            static_cast<double>(energy_limited), static_cast<double>(rd_events), rd_seconds};
   }
 };
 

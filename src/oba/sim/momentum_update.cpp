@@ -37,7 +37,8 @@ double kinetic_energy_of(const World& w, const std::vector<int>& bodies) {
 
 MomentumUpdate::MomentumUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
 
-void MomentumUpdate::build(const World& world, std::span<const collision::Contact> contacts, Bounce bounce) {
+void MomentumUpdate::build(const World& world, std::span<const collision::Contact> contacts,
+                           std::span<const Joint> joints, Bounce bounce) {
   builder_.clear();
   const std::vector<int>& bodies = bodies_.bodies();
   for (int k = 0; k < bodies_.num_variables(); ++k) builder_.add_variable();
@@ -157,7 +158,7 @@ void MomentumUpdate::build(const World& world, std::span<const collision::Contac
 
   // Joints: an attachment impulse that leaves the common point with zero
   // relative velocity (section 3.3).
-  for (const Joint& j : world.joints) {
+  for (const Joint& j : joints) {
     const Body& a = world.bodies[static_cast<size_t>(j.body_a)];
     const Vec3 point = a.x + a.q * j.anchor_a;
     const int jv = builder_.add_variable();
@@ -176,7 +177,8 @@ void MomentumUpdate::build(const World& world, std::span<const collision::Contac
   builder_.build(problem_);
 }
 
-MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collision::Contact> contacts) {
+MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collision::Contact> contacts,
+                                          std::span<const Joint> joints) {
   const auto start = std::chrono::steady_clock::now();
   MomentumUpdateStats stats;
   impulses_.assign(contacts.size(), Vec3::Zero());
@@ -185,13 +187,13 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
     v_minus_[i] = normal_velocity(world, contacts[i]);
     if (v_minus_[i] < -kCollisionVelocity) ++stats.collisions;
   }
-  bodies_.collect(world, contacts);
+  bodies_.collect(world, contacts, joints);
   if (bodies_.bodies().empty()) return stats;
   stats.kinetic_before = kinetic_energy_of(world, bodies_.bodies());
 
   qp::Result result;
   for (Bounce bounce : {Bounce::kRestitution, Bounce::kPlastic, Bounce::kFrictionless, Bounce::kSoft}) {
-    build(world, contacts, bounce);
+    build(world, contacts, joints, bounce);
     result = solve_polished(*solver_, problem_);
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kMomentum, problem_, static_cast<int>(contacts.size()), result);

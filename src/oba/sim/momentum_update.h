@@ -58,8 +58,14 @@ class MomentumUpdate {
   explicit MomentumUpdate(qp::Backend backend);
 
   // Replaces the momenta p, l of the bodies in contact by their values after
-  // the impulses.
-  MomentumUpdateStats apply(World& world, std::span<const collision::Contact> contacts);
+  // the impulses, with the attachment impulses of all the world's joints.
+  MomentumUpdateStats apply(World& world, std::span<const collision::Contact> contacts) {
+    return apply(world, contacts, world.joints);
+  }
+  // The same with the attachment impulses of `joints` only (none: a single
+  // collision of retroactive detection, whose bodies have no joints).
+  MomentumUpdateStats apply(World& world, std::span<const collision::Contact> contacts,
+                            std::span<const Joint> joints);
 
   // The impulse of each contact of the last call (zero if it failed).
   const std::vector<Vec3>& impulses() const { return impulses_; }
@@ -69,7 +75,8 @@ class MomentumUpdate {
 
  private:
   enum class Bounce { kRestitution, kPlastic, kFrictionless, kSoft };
-  void build(const World& world, std::span<const collision::Contact> contacts, Bounce bounce);
+  void build(const World& world, std::span<const collision::Contact> contacts, std::span<const Joint> joints,
+             Bounce bounce);
 
   std::unique_ptr<qp::Solver> solver_;
   QpLog* log_ = nullptr;

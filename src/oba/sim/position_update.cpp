@@ -23,7 +23,7 @@ constexpr double kJointTolerance = 0.1;
 // How far body b may still move towards anything: its distance to the
 // target plus the sweep of its farthest point by the remaining rotation.
 double reach_of(const World& world, const Body& b, const Pose& target) {
-  if (!b.is_dynamic()) return 0.0;
+  if (!b.is_dynamic() || !world.settings.solver.look_ahead) return 0.0;
   Vec3 dx, dr;
   target_perturbation(b.pose(), target, dx, dr);
   return dx.norm() + dr.norm() * world.shape_of(b).radius();

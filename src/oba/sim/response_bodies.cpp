@@ -2,7 +2,8 @@
 
 namespace oba {
 
-void ResponseBodies::collect(const World& world, std::span<const collision::Contact> contacts) {
+void ResponseBodies::collect(const World& world, std::span<const collision::Contact> contacts,
+                             std::span<const Joint> joints) {
   var_.assign(world.bodies.size(), -1);
   auto mark = [&](int b) {
     if (b >= 0 && world.bodies[static_cast<size_t>(b)].is_dynamic()) var_[static_cast<size_t>(b)] = 0;
@@ -11,7 +12,7 @@ void ResponseBodies::collect(const World& world, std::span<const collision::Cont
     mark(c.body_a);
     mark(c.body_b);
   }
-  for (const Joint& j : world.joints) {
+  for (const Joint& j : joints) {
     mark(j.body_a);
     mark(j.body_b);
   }

@@ -14,9 +14,9 @@ namespace oba {
 
 class ResponseBodies {
  public:
-  // Numbers the dynamic bodies of `contacts` and of the world's joints,
-  // in body order, six variables apiece starting at variable 0.
-  void collect(const World& world, std::span<const collision::Contact> contacts);
+  // Numbers the dynamic bodies of `contacts` and of `joints`, in body order,
+  // six variables apiece starting at variable 0.
+  void collect(const World& world, std::span<const collision::Contact> contacts, std::span<const Joint> joints);
 
   // First variable (linear part; the angular part follows at +3) of body b,
   // or -1 when b has no variables (static, animated or untouched).

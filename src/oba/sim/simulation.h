@@ -10,12 +10,14 @@
 // connect from one frame to the next is in docs/contact-response.md.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "oba/sim/acceleration_update.h"
 #include "oba/sim/frame_stats.h"
 #include "oba/sim/momentum_update.h"
 #include "oba/sim/position_update.h"
+#include "oba/sim/retroactive_detection.h"
 #include "oba/world/world.h"
 
 namespace oba {
@@ -32,6 +34,9 @@ class Simulation {
   // The contact points of the last frame, at its final positions.
   const std::vector<collision::Contact>& contacts() const { return contacts_; }
   const PositionUpdate& position_update() const { return position_; }
+  // The hybrid's retroactive detection (section 3.5); its collisions are
+  // those of the last frame (none when c_max = 0).
+  const RetroactiveDetection& retroactive_detection() const { return retroactive_; }
   // The momentum update's figures of the last frame (kinetic energy before
   // and after the impulses).
   const MomentumUpdateStats& last_momentum() const { return last_momentum_; }
@@ -50,13 +55,25 @@ class Simulation {
   // Velocity Verlet for bodies linked by joints: their velocities before the
   // impulses take the mean of the accelerations at the old and the new
   // positions (docs/contact-response.md: the pendulum's energy).
-  void correct_jointed_velocities(const std::vector<std::pair<Vec3, Vec3>>& before, double dt);
+  void correct_jointed_velocities(double dt);
+  // Takes from each group of bodies linked by close pairs, contacts or joints the energy
+  // that the frame gave it beyond its energy at the frame's start, by
+  // scaling the group's velocities (docs/contact-response.md: the energy
+  // guard). Returns the number of groups scaled.
+  int limit_group_energy();
+  int group_of(int body);
 
   World& world_;
   PositionUpdate position_;
+  RetroactiveDetection retroactive_;
   MomentumUpdate momentum_;
   AccelerationUpdate acceleration_;
   PositionTargets targets_;
+  std::vector<std::pair<Vec3, Vec3>> accelerations_before_;  // per body: a, α at the frame's start
+  std::vector<double> energy_before_;  // per body: kinetic plus potential energy at the frame's start
+  std::vector<int> group_;             // union-find forest of the groups linked by contacts and joints
+  std::vector<char> exempt_, linked_;  // per body (per root: per group) for limit_group_energy
+  std::vector<std::array<double, 3>> group_energy_;
   std::vector<collision::Contact> contacts_;
   MomentumUpdateStats last_momentum_;
   QpLog* log_ = nullptr;

@@ -20,6 +20,12 @@ struct SolverSettings {
   // Half-width (m) of the slab around a separating plane inside which a
   // vertex is critical (section 3.1.5).
   double slab_width = 0.02;
+  // Whether close pairs and critical slabs reach as far as the bodies still
+  // have to go to their targets (docs/position-update.md). Off, a pair is
+  // close only by its gap at the current positions, as in the paper's
+  // Table 1, and a body fast enough to pass a thin wall within one frame
+  // does (section 3.5).
+  bool look_ahead = true;
   // Per-iteration bound on each coordinate of Δr (section 3.1.6), radians.
   double rotation_bound = 0.1;
   // Overlap allowed after the position update, relative to the smaller diameter.
@@ -41,7 +47,11 @@ struct SolverSettings {
   // its top two cubes still rock
   // (docs/contact-response.md).
   int acceleration_iterations = 20;
-  // The hybrid with retroactive detection (section 3.5): c_max = 0 is pure OBA.
+  // The hybrid with retroactive detection (section 3.5): a pair of bodies is
+  // resolved by retroactive detection for its first c_max collisions within
+  // a frame, and only while it collides faster than v_min (m/s); OBA does
+  // the rest. c_max = 0 is pure OBA; c_max = 1000000 (the most the scene file
+  // takes) is pure RD in practice.
   int hybrid_max_collisions = 0;
   double hybrid_min_velocity = 0.0;
   // The QP backend of every stage: "oba" (the interior-point solver) or "clp".

@@ -1,0 +1,363 @@
+#include "oba/sim/retroactive_detection.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "oba/sim/free_flight.h"
+
+namespace oba {
+namespace {
+
+// A pair's search takes this many steps before it is queued again.
+constexpr int kStepsPerSearch = 64;
+// Narrow-phase queries one frame may spend on contact times.
+constexpr int kQueryBudget = 1'000'000;
+
+std::uint64_t key_of(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// Farthest point of a part from the body's centre of mass (the origin of
+// body coordinates).
+double reach_of(const ConvexPart& part) {
+  if (part.is_sphere()) return part.center.norm() + part.radius;
+  double r2 = 0.0;
+  for (const Vec3& v : part.polyhedron.vertices()) r2 = std::max(r2, v.squaredNorm());
+  return std::sqrt(r2);
+}
+
+// A bound of |ω| for the rest of the frame: |ω| ≤ ‖I⁻¹‖ |l|, and l changes by
+// at most |I α| per second (free_flight.h).
+double omega_bound(const Body& b, double remaining) {
+  if (!b.is_dynamic()) return 0.0;
+  return b.inv_inertia.norm() * (b.l.norm() + remaining * (b.inertia_world() * b.alpha).norm());
+}
+
+Vec3 point_velocity(const Body& b, const Vec3& point) {
+  return b.velocity() + b.angular_velocity().cross(point - b.x);
+}
+
+double normal_velocity(const World& w, const collision::Contact& c) {
+  const Body& a = w.bodies[static_cast<size_t>(c.body_a)];
+  const Body& b = w.bodies[static_cast<size_t>(c.body_b)];
+  return c.n.dot(point_velocity(b, c.point) - point_velocity(a, c.point));
+}
+
+// The box of a point's parabola x + v s + ½ a s² over s ∈ [0, h].
+collision::Aabb parabola_box(const Vec3& x, const Vec3& v, const Vec3& a, double h) {
+  collision::Aabb box{x, x};
+  auto include = [&](double s) {
+    const Vec3 p = x + v * s + 0.5 * s * s * a;
+    box.lo = box.lo.cwiseMin(p);
+    box.hi = box.hi.cwiseMax(p);
+  };
+  include(h);
+  for (int k = 0; k < 3; ++k) {
+    if (a[k] == 0.0) continue;
+    const double s = -v[k] / a[k];
+    if (s > 0.0 && s < h) include(s);
+  }
+  return box;
+}
+
+}  // namespace
+
+RetroactiveDetection::RetroactiveDetection(qp::Backend backend) : momentum_(backend) {}
+
+Pose RetroactiveDetection::pose_at(const World& world, int body, double t) const {
+  const Body& b = world.bodies[static_cast<size_t>(body)];
+  const double h = t - body_time_[static_cast<size_t>(body)];
+  if (!b.is_dynamic() || h == 0.0) return b.pose();
+  return free_flight_target(b, h);
+}
+
+collision::SeparatingPlane RetroactiveDetection::plane_at(const World& world, Pair& pair, double t) {
+  ++queries_;
+  const Part& pa = parts_[static_cast<size_t>(pair.part_a)];
+  const Part& pb = parts_[static_cast<size_t>(pair.part_b)];
+  const ConvexPart& ca = world.shape_of(world.bodies[static_cast<size_t>(pa.body)]).parts()[static_cast<size_t>(pa.part)];
+  const ConvexPart& cb = world.shape_of(world.bodies[static_cast<size_t>(pb.body)]).parts()[static_cast<size_t>(pb.part)];
+  const collision::PlacedPart a(ca, pose_at(world, pa.body, t), pa.body, pa.part);
+  const collision::PlacedPart b(cb, pose_at(world, pb.body, t), pb.body, pb.part);
+  return collision::separating_plane(a, b, pair.cache, scratch_);
+}
+
+void RetroactiveDetection::sweep(const World& world, int body) {
+  const Body& b = world.bodies[static_cast<size_t>(body)];
+  const double t = body_time_[static_cast<size_t>(body)];
+  const int end = body + 1 < static_cast<int>(first_part_.size()) ? first_part_[static_cast<size_t>(body) + 1]
+                                                                  : static_cast<int>(parts_.size());
+  for (int i = first_part_[static_cast<size_t>(body)]; i < end; ++i) {
+    Part& p = parts_[static_cast<size_t>(i)];
+    const ConvexPart& part = world.shape_of(b).parts()[static_cast<size_t>(p.part)];
+    if (!b.is_dynamic()) {
+      p.swept = collision::part_aabb(part, b.rotation(), b.x);
+    } else {
+      // The centre of mass's parabola, grown by how far the part reaches
+      // from it in any orientation.
+      p.swept = parabola_box(b.x, b.velocity(), b.a, frame_end_ - t);
+      p.swept.lo.array() -= p.reach;
+      p.swept.hi.array() += p.reach;
+    }
+    p.swept.lo.array() -= delta_;
+    p.swept.hi.array() += delta_;
+  }
+}
+
+bool RetroactiveDetection::sees(const World& world, int part_a, int part_b) const {
+  const int a = parts_[static_cast<size_t>(part_a)].body;
+  const int b = parts_[static_cast<size_t>(part_b)].body;
+  if (a == b || !takes_part_[static_cast<size_t>(a)] || !takes_part_[static_cast<size_t>(b)]) return false;
+  if (!world.bodies[static_cast<size_t>(a)].is_dynamic() && !world.bodies[static_cast<size_t>(b)].is_dynamic()) {
+    return false;
+  }
+  const auto it = collided_.find(key_of(std::min(a, b), std::max(a, b)));
+  return it == collided_.end() || it->second >= 0;
+}
+
+int RetroactiveDetection::pair_of(int part_a, int part_b) {
+  if (parts_[static_cast<size_t>(part_a)].body > parts_[static_cast<size_t>(part_b)].body) std::swap(part_a, part_b);
+  const auto [it, added] = pair_index_.try_emplace(key_of(part_a, part_b), static_cast<int>(pairs_.size()));
+  if (added) pairs_.push_back(Pair{part_a, part_b, {}});
+  return it->second;
+}
+
+void RetroactiveDetection::schedule(const World& world, int pair_index, double t0) {
+  Pair& pair = pairs_[static_cast<size_t>(pair_index)];
+  const int a = parts_[static_cast<size_t>(pair.part_a)].body;
+  const int b = parts_[static_cast<size_t>(pair.part_b)].body;
+  const Body& ba = world.bodies[static_cast<size_t>(a)];
+  const Body& bb = world.bodies[static_cast<size_t>(b)];
+  const double rotation_speed = omega_bound_[static_cast<size_t>(a)] * parts_[static_cast<size_t>(pair.part_a)].reach +
+                                omega_bound_[static_cast<size_t>(b)] * parts_[static_cast<size_t>(pair.part_b)].reach;
+  const Event base{0.0, pair_index, version_[static_cast<size_t>(a)], version_[static_cast<size_t>(b)], false};
+
+  const Vec3 da = (bb.is_dynamic() ? bb.a : Vec3::Zero()) - (ba.is_dynamic() ? ba.a : Vec3::Zero());
+  double t = t0;
+  double threshold = 0.0;
+  for (int step = 0; step < kStepsPerSearch; ++step) {
+    if (queries_ >= kQueryBudget) {
+      out_of_budget_ = true;
+      return;
+    }
+    const collision::SeparatingPlane plane = plane_at(world, pair, t);
+    if (step == 0) {
+      // Overlapping already: nothing RD can do that OBA does not do better.
+      if (plane.distance <= 0.0) return;
+      threshold = std::min(delta_, 0.5 * plane.distance);
+    }
+    if (plane.distance < threshold) {
+      Event e = base;
+      e.time = t;
+      heap_.push_back(e);
+      std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+      return;
+    }
+    const Vec3 dv = velocity_at(bb, b, t) - velocity_at(ba, a, t);
+    const double approach =
+        std::max(0.0, -plane.n.dot(dv)) + std::max(0.0, -plane.n.dot(da)) * (frame_end_ - t) + rotation_speed;
+    if (approach <= 0.0) return;
+    t += (plane.distance - 0.5 * threshold) / approach;
+    if (t >= frame_end_) return;
+  }
+  Event e = base;
+  e.time = t;
+  e.recheck = true;
+  heap_.push_back(e);
+  std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+}
+
+Vec3 RetroactiveDetection::velocity_at(const Body& b, int body, double t) const {
+  if (!b.is_dynamic()) return Vec3::Zero();
+  return b.velocity() + (t - body_time_[static_cast<size_t>(body)]) * b.a;
+}
+
+void RetroactiveDetection::schedule_body(const World& world, int body, double t0, int skip) {
+  const int end = body + 1 < static_cast<int>(first_part_.size()) ? first_part_[static_cast<size_t>(body) + 1]
+                                                                  : static_cast<int>(parts_.size());
+  for (int i = first_part_[static_cast<size_t>(body)]; i < end; ++i) {
+    for (int j = 0; j < static_cast<int>(parts_.size()); ++j) {
+      const int other = parts_[static_cast<size_t>(j)].body;
+      if (other == skip || !sees(world, i, j)) continue;
+      if (!parts_[static_cast<size_t>(i)].swept.overlaps(parts_[static_cast<size_t>(j)].swept)) continue;
+      schedule(world, pair_of(i, j), t0);
+    }
+  }
+}
+
+RetroactiveDetection::BodyState RetroactiveDetection::state_of(const World& world, int body) const {
+  const Body& b = world.bodies[static_cast<size_t>(body)];
+  return {b.x, b.p, b.l, b.q, body_time_[static_cast<size_t>(body)]};
+}
+
+void RetroactiveDetection::restore(World& world, int body, const BodyState& s) {
+  Body& b = world.bodies[static_cast<size_t>(body)];
+  b.x = s.x;
+  b.q = s.q;
+  b.p = s.p;
+  b.l = s.l;
+  body_time_[static_cast<size_t>(body)] = s.time;
+}
+
+void RetroactiveDetection::advance(World& world, int body, double t) {
+  Body& b = world.bodies[static_cast<size_t>(body)];
+  const double h = t - body_time_[static_cast<size_t>(body)];
+  if (!b.is_dynamic() || h <= 0.0) return;
+  advance_free_flight(b, h);
+  body_time_[static_cast<size_t>(body)] = t;
+}
+
+void RetroactiveDetection::collide(World& world, const Event& e, RetroactiveStats& stats) {
+  Pair& pair = pairs_[static_cast<size_t>(e.pair)];
+  const int a = parts_[static_cast<size_t>(pair.part_a)].body;
+  const int b = parts_[static_cast<size_t>(pair.part_b)].body;
+  // Both bodies go to the time of contact; if the pair turns out not to
+  // collide they go back, so that a body RD leaves alone ends the frame with
+  // the very arithmetic of free flight (bit for bit pure OBA).
+  const BodyState saved_a = state_of(world, a), saved_b = state_of(world, b);
+  advance(world, a, e.time);
+  advance(world, b, e.time);
+  const collision::SeparatingPlane plane = plane_at(world, pair, e.time);
+  const Part& pa = parts_[static_cast<size_t>(pair.part_a)];
+  const Part& pb = parts_[static_cast<size_t>(pair.part_b)];
+  const collision::PlacedPart part_a(world.shape_of(world.bodies[static_cast<size_t>(a)]).parts()[static_cast<size_t>(pa.part)],
+                                     world.bodies[static_cast<size_t>(a)].pose(), a, pa.part);
+  const collision::PlacedPart part_b(world.shape_of(world.bodies[static_cast<size_t>(b)]).parts()[static_cast<size_t>(pb.part)],
+                                     world.bodies[static_cast<size_t>(b)].pose(), b, pb.part);
+  contacts_.clear();
+  collision::find_contact_points(part_a, part_b, plane, world.settings.solver.contact_tolerance, contact_scratch_,
+                                 contacts_);
+
+  int& count = collided_[key_of(a, b)];
+  int deepest = -1;
+  double v_minus = 0.0;
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    const double v = normal_velocity(world, contacts_[k]);
+    if (deepest < 0 || v < v_minus) {
+      deepest = static_cast<int>(k);
+      v_minus = v;
+    }
+  }
+  // Slower than v_min, or not approaching at all: the pair stops seeing each
+  // other, and the position update takes over (section 3.5).
+  if (deepest < 0 || -v_minus <= 0.0 || -v_minus < world.settings.solver.hybrid_min_velocity) {
+    restore(world, a, saved_a);
+    restore(world, b, saved_b);
+    count = -1;
+    ++stats.blinded_pairs;
+    return;
+  }
+
+  momentum_.apply(world, contacts_, {});
+  ++stats.events;
+  collisions_.push_back({e.time, a, b, static_cast<int>(contacts_.size()), v_minus,
+                         normal_velocity(world, contacts_[static_cast<size_t>(deepest)])});
+  if (++count >= world.settings.solver.hybrid_max_collisions) {
+    count = -1;
+    ++stats.blinded_pairs;
+  }
+
+  // New velocities: new trajectories for the rest of the frame.
+  for (int body : {a, b}) {
+    if (!world.bodies[static_cast<size_t>(body)].is_dynamic()) continue;
+    ++version_[static_cast<size_t>(body)];
+    omega_bound_[static_cast<size_t>(body)] = omega_bound(world.bodies[static_cast<size_t>(body)], frame_end_ - e.time);
+    sweep(world, body);
+  }
+  schedule_body(world, a, e.time, -1);
+  schedule_body(world, b, e.time, a);
+}
+
+RetroactiveStats RetroactiveDetection::run(World& world, double dt, PositionTargets& targets) {
+  const auto start = std::chrono::steady_clock::now();
+  RetroactiveStats stats;
+  const size_t n = world.bodies.size();
+  frame_end_ = dt;
+  delta_ = 0.5 * world.settings.solver.contact_tolerance;
+  queries_ = 0;
+  out_of_budget_ = false;
+  collisions_.clear();
+  collided_.clear();
+  pairs_.clear();
+  pair_index_.clear();
+  heap_.clear();
+  body_time_.assign(n, 0.0);
+  version_.assign(n, 0);
+  takes_part_.assign(n, 0);
+  omega_bound_.assign(n, 0.0);
+  start_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Body& b = world.bodies[i];
+    start_[i] = b.pose();
+    takes_part_[i] = b.kind != BodyKind::kAnimated;
+    omega_bound_[i] = omega_bound(b, dt);
+  }
+  for (const Joint& j : world.joints) {
+    takes_part_[static_cast<size_t>(j.body_a)] = 0;
+    if (j.body_b >= 0) takes_part_[static_cast<size_t>(j.body_b)] = 0;
+  }
+
+  parts_.clear();
+  first_part_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    first_part_[i] = static_cast<int>(parts_.size());
+    const std::vector<ConvexPart>& parts = world.shape_of(world.bodies[i]).parts();
+    for (size_t k = 0; k < parts.size(); ++k) {
+      parts_.push_back(Part{static_cast<int>(i), static_cast<int>(k), reach_of(parts[k]), {}});
+    }
+  }
+  for (size_t i = 0; i < n; ++i) sweep(world, static_cast<int>(i));
+
+  // The pairs whose swept boxes meet: sweep and prune along x, then each
+  // pair's first contact.
+  order_.resize(parts_.size());
+  std::iota(order_.begin(), order_.end(), 0);
+  std::sort(order_.begin(), order_.end(), [&](int i, int j) {
+    const double xi = parts_[static_cast<size_t>(i)].swept.lo.x();
+    const double xj = parts_[static_cast<size_t>(j)].swept.lo.x();
+    return xi != xj ? xi < xj : i < j;
+  });
+  for (size_t oi = 0; oi < order_.size(); ++oi) {
+    const Part& pi = parts_[static_cast<size_t>(order_[oi])];
+    for (size_t oj = oi + 1; oj < order_.size(); ++oj) {
+      const Part& pj = parts_[static_cast<size_t>(order_[oj])];
+      if (pj.swept.lo.x() > pi.swept.hi.x()) break;
+      if (!pi.swept.overlaps(pj.swept) || !sees(world, order_[oi], order_[oj])) continue;
+      schedule(world, pair_of(order_[oi], order_[oj]), 0.0);
+    }
+  }
+
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const Event e = heap_.back();
+    heap_.pop_back();
+    const Pair& pair = pairs_[static_cast<size_t>(e.pair)];
+    const int a = parts_[static_cast<size_t>(pair.part_a)].body;
+    const int b = parts_[static_cast<size_t>(pair.part_b)].body;
+    if (e.version_a != version_[static_cast<size_t>(a)] || e.version_b != version_[static_cast<size_t>(b)]) continue;
+    if (!sees(world, pair.part_a, pair.part_b)) continue;
+    if (e.recheck) {
+      schedule(world, e.pair, e.time);
+    } else {
+      collide(world, e, stats);
+    }
+  }
+  if (out_of_budget_) ++stats.warnings;
+
+  // The rest of each trajectory; the poses at the frame time are the targets.
+  for (size_t i = 0; i < n; ++i) {
+    Body& b = world.bodies[i];
+    if (!b.is_dynamic()) continue;
+    advance(world, static_cast<int>(i), dt);
+    targets.pose[i] = b.pose();
+    b.x = start_[i].position;
+    b.q = start_[i].orientation;
+  }
+  stats.queries = queries_;
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return stats;
+}
+
+}  // namespace oba
