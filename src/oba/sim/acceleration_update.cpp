@@ -14,10 +14,6 @@ namespace {
 // leaves them at v⁺ = 0 to its tolerance, orders of magnitude below.
 constexpr double kStaticVelocity = 1e-6;
 
-Vec3 point_velocity(const Body& b, const Vec3& point) {
-  return b.velocity() + b.angular_velocity().cross(point - b.x);
-}
-
 // Acceleration of a body's material point beyond a + α × r: the centripetal
 // ω × (ω × r) and the gyroscopic γ × r with γ = −I⁻¹(ω × I ω), which the
 // rotation of an asymmetric body has even without torque.
@@ -136,10 +132,7 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
   // energy, and a slowly receding body would gain energy every frame.
   static_contacts_.clear();
   for (const collision::Contact& c : all_contacts) {
-    Vec3 rel = Vec3::Zero();
-    if (c.body_b >= 0) rel += point_velocity(world.bodies[static_cast<size_t>(c.body_b)], c.point);
-    if (c.body_a >= 0) rel -= point_velocity(world.bodies[static_cast<size_t>(c.body_a)], c.point);
-    if (c.n.dot(rel) <= kStaticVelocity) static_contacts_.push_back(c);
+    if (c.n.dot(relative_contact_velocity(world, c)) <= kStaticVelocity) static_contacts_.push_back(c);
   }
   const std::span<const collision::Contact> contacts = static_contacts_;
   bodies_.collect(world, contacts, world.joints);
@@ -151,10 +144,7 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
   friction_.resize(contacts.size());
   for (size_t i = 0; i < contacts.size(); ++i) {
     const collision::Contact& c = contacts[i];
-    Vec3 rel = Vec3::Zero();
-    if (c.body_b >= 0) rel += point_velocity(world.bodies[static_cast<size_t>(c.body_b)], c.point);
-    if (c.body_a >= 0) rel -= point_velocity(world.bodies[static_cast<size_t>(c.body_a)], c.point);
-    tips_[i] = -rel / dt;
+    tips_[i] = -relative_contact_velocity(world, c) / dt;
     const Body& any_a = world.bodies[static_cast<size_t>(c.body_a >= 0 ? c.body_a : c.body_b)];
     const Body& any_b = world.bodies[static_cast<size_t>(c.body_b >= 0 ? c.body_b : c.body_a)];
     friction_[i] = combined_friction(world.material_of(any_a), world.material_of(any_b));

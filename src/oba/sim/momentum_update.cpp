@@ -15,16 +15,7 @@ constexpr double kCollisionVelocity = 1e-9;
 
 // Relative normal velocity (17) of a contact from the bodies' velocities.
 double normal_velocity(const World& w, const collision::Contact& c) {
-  Vec3 rel = Vec3::Zero();
-  if (c.body_b >= 0) {
-    const Body& b = w.bodies[static_cast<size_t>(c.body_b)];
-    rel += b.velocity() + b.angular_velocity().cross(c.point - b.x);
-  }
-  if (c.body_a >= 0) {
-    const Body& a = w.bodies[static_cast<size_t>(c.body_a)];
-    rel -= a.velocity() + a.angular_velocity().cross(c.point - a.x);
-  }
-  return c.n.dot(rel);
+  return c.n.dot(relative_contact_velocity(w, c));
 }
 
 double kinetic_energy_of(const World& w, const std::vector<int>& bodies) {
@@ -93,7 +84,7 @@ void MomentumUpdate::build(const World& world, std::span<const collision::Contac
     const Vec3 r = point - b.x;
     const int v = bodies_.variable(body);
     if (v < 0) {
-      known += sign * dir.dot(b.velocity() + b.angular_velocity().cross(r));
+      known += sign * dir.dot(b.point_velocity(point));
       return;
     }
     const Vec3 lever = r.cross(dir);  // dir·(ω × r) = ω·(r × dir)

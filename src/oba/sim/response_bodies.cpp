@@ -2,6 +2,13 @@
 
 namespace oba {
 
+Vec3 relative_contact_velocity(const World& world, const collision::Contact& c) {
+  Vec3 rel = Vec3::Zero();
+  if (c.body_b >= 0) rel += world.bodies[static_cast<size_t>(c.body_b)].point_velocity(c.point);
+  if (c.body_a >= 0) rel -= world.bodies[static_cast<size_t>(c.body_a)].point_velocity(c.point);
+  return rel;
+}
+
 void ResponseBodies::collect(const World& world, std::span<const collision::Contact> contacts,
                              std::span<const Joint> joints) {
   var_.assign(world.bodies.size(), -1);

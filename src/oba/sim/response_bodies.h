@@ -12,6 +12,10 @@
 
 namespace oba {
 
+// The velocity of a contact point on B relative to A, v(q) of equation (17)
+// before its projection on n (a side of -1 is the world, at rest).
+Vec3 relative_contact_velocity(const World& world, const collision::Contact& c);
+
 class ResponseBodies {
  public:
   // Numbers the dynamic bodies of `contacts` and of `joints`, in body order,

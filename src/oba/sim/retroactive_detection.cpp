@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "oba/sim/free_flight.h"
+#include "oba/sim/response_bodies.h"
 
 namespace oba {
 namespace {
@@ -35,14 +36,8 @@ double omega_bound(const Body& b, double remaining) {
   return b.inv_inertia.norm() * (b.l.norm() + remaining * (b.inertia_world() * b.alpha).norm());
 }
 
-Vec3 point_velocity(const Body& b, const Vec3& point) {
-  return b.velocity() + b.angular_velocity().cross(point - b.x);
-}
-
-double normal_velocity(const World& w, const collision::Contact& c) {
-  const Body& a = w.bodies[static_cast<size_t>(c.body_a)];
-  const Body& b = w.bodies[static_cast<size_t>(c.body_b)];
-  return c.n.dot(point_velocity(b, c.point) - point_velocity(a, c.point));
+double contact_normal_velocity(const World& w, const collision::Contact& c) {
+  return c.n.dot(relative_contact_velocity(w, c));
 }
 
 // The box of a point's parabola x + v s + ½ a s² over s ∈ [0, h].
@@ -234,7 +229,7 @@ void RetroactiveDetection::collide(World& world, const Event& e, RetroactiveStat
   int deepest = -1;
   double v_minus = 0.0;
   for (size_t k = 0; k < contacts_.size(); ++k) {
-    const double v = normal_velocity(world, contacts_[k]);
+    const double v = contact_normal_velocity(world, contacts_[k]);
     if (deepest < 0 || v < v_minus) {
       deepest = static_cast<int>(k);
       v_minus = v;
@@ -253,7 +248,7 @@ void RetroactiveDetection::collide(World& world, const Event& e, RetroactiveStat
   momentum_.apply(world, contacts_, {});
   ++stats.events;
   collisions_.push_back({e.time, a, b, static_cast<int>(contacts_.size()), v_minus,
-                         normal_velocity(world, contacts_[static_cast<size_t>(deepest)])});
+                         contact_normal_velocity(world, contacts_[static_cast<size_t>(deepest)])});
   if (++count >= world.settings.solver.hybrid_max_collisions) {
     count = -1;
     ++stats.blinded_pairs;

@@ -56,6 +56,8 @@ struct Body {
     const Mat3 r = rotation();
     return r * (inv_inertia * (r.transpose() * l));
   }
+  // The velocity of the body's material point at world `point`: v + ω × r.
+  Vec3 point_velocity(const Vec3& point) const { return velocity() + angular_velocity().cross(point - x); }
   // The world inverse inertia R I⁻¹ Rᵀ (zero for static and animated bodies).
   Mat3 inv_inertia_world() const {
     const Mat3 r = rotation();
