@@ -6,6 +6,7 @@ oba_add_test(qp_test
     backends_test.cpp
     infeasibility_test.cpp
     warm_start_test.cpp
+    stall_test.cpp
     synthetic_position_update.cpp
   LIBS oba_qp)
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace oba::qp {
 
@@ -274,6 +275,8 @@ Result InteriorPointSolver::solve(const Problem& problem) {
 
   Status status = Status::IterationLimit;
   int iteration = 0;
+  double best_ratio = std::numeric_limits<double>::infinity();
+  int stalled = 0;
   for (;; ++iteration) {
     compute_residuals_scaled();
     recover(form_, problem, x_, y_hat_, result.x, result.y, result.z);
@@ -292,6 +295,16 @@ Result InteriorPointSolver::solve(const Problem& problem) {
       status = Status::PrimalInfeasible;
       break;
     }
+    // Stall: accurate already, but no longer cutting the distance to the
+    // tolerances by a tenth (the gap of large problems can sit at rounding
+    // level, a few times eps_gap, for dozens of iterations).
+    const double ratio = std::max({res.primal_relative / settings.eps_primal, res.dual_relative / settings.eps_dual,
+                                   res.gap_relative / settings.eps_gap});
+    const bool accurate = res.primal_relative <= settings.stall_accuracy &&
+                          res.dual_relative <= settings.stall_accuracy && res.gap_relative <= settings.stall_accuracy;
+    stalled = accurate && ratio > 0.9 * best_ratio ? stalled + 1 : 0;
+    best_ratio = std::min(best_ratio, ratio);
+    if (settings.stall_iterations > 0 && stalled >= settings.stall_iterations) break;
     if (iteration >= settings.max_iterations || elapsed() > settings.time_limit_seconds) break;
     if (!factorize()) {
       status = Status::NumericalFailure;

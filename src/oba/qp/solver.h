@@ -18,7 +18,7 @@ enum class Status {
   Optimal,           ///< the tolerances of Settings are met
   PrimalInfeasible,  ///< no x satisfies the constraints (a Farkas certificate was found)
   DualInfeasible,    ///< the objective is unbounded below on the feasible set
-  IterationLimit,    ///< Settings::max_iterations or time_limit reached first
+  IterationLimit,    ///< Settings::max_iterations or time_limit reached first, or the iterates stalled
   NumericalFailure,  ///< the linear algebra broke down; the result is not trustworthy
 };
 
@@ -34,6 +34,13 @@ struct Settings {
   /// Tolerance of the infeasibility certificates (relative to their own size).
   double eps_infeasible = 1e-9;
   int max_iterations = 200;
+  /// Stop early (IterationLimit) after this many iterations in a row that
+  /// meet `stall_accuracy` on all three relative measures but do not cut
+  /// the worst ratio of a measure to its eps_ tolerance by a tenth: the
+  /// tolerances are then below what rounding lets the iterates reach. 0
+  /// never stops early.
+  int stall_iterations = 0;
+  double stall_accuracy = 1e-9;
   double time_limit_seconds = 1e30;
   bool verbose = false;
 };

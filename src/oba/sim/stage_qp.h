@@ -14,13 +14,17 @@ namespace oba {
 // layer's defaults, then polishing. On large position QPs the iterates can
 // stall short of such tolerances; the iteration cap keeps that cheap, and
 // solve_polished accepts a stalled solve that polishing, or the default
-// accuracy, vouches for.
+// accuracy, vouches for. A stall is recognised after four iterations
+// without progress (the gap of a large position QP can sit at 2e-13 from
+// iteration 17 to the cap): the iterate is then as good as the cap's, at a
+// third of the cost.
 inline qp::Settings stage_qp_settings() {
   qp::Settings s;
   s.eps_primal = 1e-12;
   s.eps_dual = 1e-12;
   s.eps_gap = 1e-13;
   s.max_iterations = 60;
+  s.stall_iterations = 4;
   return s;
 }
 
