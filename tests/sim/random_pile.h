@@ -110,7 +110,8 @@ inline int run_pile(int seed, int count, int frames, bool fail_on_recovery) {
                     << w.bodies[o.body_b].name << " overlap by " << o.depth;
     }
     if (fail_on_recovery && stats.warnings > 0) {
-      ADD_FAILURE() << scene << " frame " << f << ": " << stats.warnings << " recoveries, "
+      ADD_FAILURE() << scene << " frame " << f << ": " << stats.warnings << " recoveries ("
+                    << sim.last_momentum().warnings << " in the momentum update), "
                     << stats.position_iterations << " position QPs, " << stats.rollbacks << " rollbacks, "
                     << stats.close_pairs << " close pairs";
       return 0;

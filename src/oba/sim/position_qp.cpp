@@ -82,9 +82,14 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
   }
 
   // Close pairs: δx, δy, d̃ and a row per critical vertex, equations (11)-(12).
+  // The plane turns by at most the rotation bound, like the bodies: nothing
+  // in the objective holds δx, δy, and when a pair is aligned exactly (two
+  // spheres one above the other) their coefficients nx·q, ny·q are of
+  // rounding size, which a free tilt of 1e17 turns into room enough to
+  // leave the pair overlapping in a QP that reports optimal.
   for (const ClosePair& pair : pairs) {
-    const int pv = builder_.add_variable();
-    builder_.add_variable();
+    const int pv = builder_.add_variable(-bound, bound);
+    builder_.add_variable(-bound, bound);
     builder_.add_variable();
     const collision::PartPair& pp = pair.parts;
     const Vec3& n = pair.plane.n;

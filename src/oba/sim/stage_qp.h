@@ -12,7 +12,7 @@ namespace oba {
 // and resting contacts have tiny multipliers, so a body at rest would creep
 // by that slack every frame. Hence tolerances far tighter than the QP
 // layer's defaults, then polishing. On large position QPs the iterates can
-// stall short of such tolerances; the iteration cap keeps that cheap, and
+// stall short of such tolerances; the stall rule keeps that cheap, and
 // solve_polished accepts a stalled solve that polishing, or the default
 // accuracy, vouches for. A stall is recognised after four iterations
 // without progress (the gap of a large position QP can sit at 2e-13 from
@@ -23,7 +23,9 @@ inline qp::Settings stage_qp_settings() {
   s.eps_primal = 1e-12;
   s.eps_dual = 1e-12;
   s.eps_gap = 1e-13;
-  s.max_iterations = 60;
+  // A position QP of a 24-body pile can take 62 iterations to converge;
+  // stalls stop long before this.
+  s.max_iterations = 100;
   s.stall_iterations = 4;
   return s;
 }
