@@ -64,6 +64,7 @@ struct Measured {
   int frames = 0;
   double close_pairs = 0, collisions = 0, contacts = 0, seconds = 0, qps = 0, rollbacks = 0;
   double position_seconds = 0, momentum_seconds = 0, acceleration_seconds = 0;
+  double rd_seconds = 0;  // the hybrid's retroactive detection (section 3.5)
   // Processor time of the whole run per frame (std::clock), which other
   // processes sharing the machine do not inflate as they do the wall clock.
   double cpu_seconds = 0;
@@ -197,6 +198,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
     m.position_seconds += s.position_seconds;
     m.momentum_seconds += s.momentum_seconds;
     m.acceleration_seconds += s.acceleration_seconds;
+    m.rd_seconds += s.rd_seconds;
     m.warnings += s.warnings;
     if (!quiet && m.frames % 10 == 0)
       std::fprintf(stderr, "  %s: frame %d/%d, %.1f ms/frame\n", m.scene.c_str(), m.frames, frames,
@@ -206,7 +208,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   if (m.frames > 0) {
     const double n = m.frames;
     for (double* v : {&m.close_pairs, &m.collisions, &m.contacts, &m.seconds, &m.qps, &m.position_seconds,
-                      &m.momentum_seconds, &m.acceleration_seconds, &m.cpu_seconds})
+                      &m.momentum_seconds, &m.acceleration_seconds, &m.rd_seconds, &m.cpu_seconds})
       *v /= n;
     m.rollbacks = 100.0 * m.rollbacks / n;  // rollbacks per 100 frames
   }
@@ -228,7 +230,7 @@ std::string solids_cell(const Measured& m) {
 std::string markdown(const std::vector<Measured>& rows) {
   std::ostringstream md;
   md << "| scene | #solids | close pairs/fr. | collisions/fr. | contacts/fr. | #frames | ms/fr. "
-        "| avg. #qp/fr. | rollbacks [%] | position / momentum / acceleration ms/fr. | CPU ms/fr. |\n"
+        "| avg. #qp/fr. | rollbacks [%] | position / momentum / acceleration / RD ms/fr. | CPU ms/fr. |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Measured& m : rows) {
     const PaperRow* p = paper_row(m.scene);
@@ -244,7 +246,8 @@ std::string markdown(const std::vector<Measured>& rows) {
        << " | " << cell(fmt("%.2f", m.qps), p ? fmt("%.1f", p->qps) : "")
        << " | " << cell(fmt("%.2f", m.rollbacks), p ? fmt("%.2f", p->rollbacks_percent) : "")
        << " | " << fmt("%.1f", 1e3 * m.position_seconds) << " / " << fmt("%.1f", 1e3 * m.momentum_seconds)
-       << " / " << fmt("%.1f", 1e3 * m.acceleration_seconds) << " | " << fmt("%.1f", 1e3 * m.cpu_seconds)
+       << " / " << fmt("%.1f", 1e3 * m.acceleration_seconds) << " / " << fmt("%.1f", 1e3 * m.rd_seconds) << " | "
+       << fmt("%.1f", 1e3 * m.cpu_seconds)
        << " |\n";
   }
   md << "\nEach cell: oba (the paper's Table 2: 450 MHz Pentium II, Java, CPLEX 7; hourglass 933 MHz "
@@ -255,14 +258,15 @@ std::string markdown(const std::vector<Measured>& rows) {
 std::string csv(const std::vector<Measured>& rows) {
   std::ostringstream c;
   c << "scene,solids,parts,close_pairs,collisions,contacts,frames,seconds,qps,rollbacks_percent,"
-       "position_seconds,momentum_seconds,acceleration_seconds,cpu_seconds,warnings,paper_close_pairs,paper_collisions,"
+       "position_seconds,momentum_seconds,acceleration_seconds,rd_seconds,cpu_seconds,warnings,paper_close_pairs,paper_collisions,"
        "paper_contacts,paper_frames,paper_seconds,paper_qps,paper_rollbacks_percent\n";
   for (const Measured& m : rows) {
     c << m.scene << ',' << m.solids << ',' << m.parts << ',' << fmt("%.17g", m.close_pairs) << ','
       << fmt("%.17g", m.collisions) << ',' << fmt("%.17g", m.contacts) << ',' << m.frames << ','
       << fmt("%.17g", m.seconds) << ',' << fmt("%.17g", m.qps) << ',' << fmt("%.17g", m.rollbacks) << ','
       << fmt("%.17g", m.position_seconds) << ',' << fmt("%.17g", m.momentum_seconds) << ','
-      << fmt("%.17g", m.acceleration_seconds) << ',' << fmt("%.17g", m.cpu_seconds) << ',' << m.warnings;
+      << fmt("%.17g", m.acceleration_seconds) << ',' << fmt("%.17g", m.rd_seconds) << ','
+      << fmt("%.17g", m.cpu_seconds) << ',' << m.warnings;
     if (const PaperRow* p = paper_row(m.scene)) {
       c << ',' << p->close_pairs << ',' << p->collisions << ',' << p->contacts << ',' << p->frames << ','
         << p->seconds << ',' << p->qps << ',' << p->rollbacks_percent;

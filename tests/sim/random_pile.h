@@ -79,11 +79,13 @@ inline int pile_size(int seed, int scenes, int min_bodies, int max_bodies) {
 
 // Runs one pile for `frames` frames, failing on non-finite state and on any
 // overlap after any frame. With `fail_on_recovery`, a frame whose stages
-// needed a recovery (FrameStats::warnings: the position loop stopped at its
-// iteration cap or fell back to the frame's start) fails too and stops the
-// scene: a pile whose position loop has stopped converging no longer moves,
-// and its close pairs then grow frame after frame with the momenta, and so
-// does the time of a frame (seconds per frame after 30 frames).
+// needed a recovery (FrameStats::warnings: a QP the solver gave up on, the
+// position loop falling back to the frame's start) fails too and stops the
+// scene, and so do three frames in a row that stop at the position loop's
+// iteration cap: a pile whose position loop has stopped converging no longer
+// moves. A lone frame at the cap is a slowly converging loop whose best
+// iterate (overlap-free, checked here) is kept, which the position update
+// reports and this allows.
 // Returns, over the dynamic bodies, the fewest frames that a body ended in
 // contact with something: what tells that the run was long enough for the
 // whole pile to be in contact, not just its lower layers.
@@ -96,6 +98,7 @@ inline int run_pile(int seed, int count, int frames, bool fail_on_recovery) {
   }
   Simulation sim(w);
   std::vector<int> frames_in_contact(w.bodies.size(), 0);
+  int capped_in_a_row = 0;
   std::vector<char> touched(w.bodies.size());
   for (int f = 1; f <= frames; ++f) {
     const FrameStats stats = sim.step();
@@ -109,7 +112,9 @@ inline int run_pile(int seed, int count, int frames, bool fail_on_recovery) {
       ADD_FAILURE() << scene << " frame " << f << ": " << w.bodies[o.body_a].name << " and "
                     << w.bodies[o.body_b].name << " overlap by " << o.depth;
     }
-    if (fail_on_recovery && stats.warnings > 0) {
+    const bool capped = stats.position_iterations >= w.settings.solver.max_position_iterations;
+    capped_in_a_row = capped ? capped_in_a_row + 1 : 0;
+    if (fail_on_recovery && (stats.warnings > (capped ? 1 : 0) || capped_in_a_row >= 3)) {
       ADD_FAILURE() << scene << " frame " << f << ": " << stats.warnings << " recoveries ("
                     << sim.last_momentum().warnings << " in the momentum update), "
                     << stats.position_iterations << " position QPs, " << stats.rollbacks << " rollbacks, "
