@@ -343,5 +343,25 @@ TEST(SeparatingPlane, WarmQueryAfterSmallMotionIsCheaper) {
   EXPECT_LT(2 * warm_iterations, cold_iterations);
 }
 
+// A ball over the middle of a 5 m floor, in poses from a random pile (seed
+// 32 of the long test) where GJK's direction is tilted by 1e-9: the closest
+// feature band then held one corner of the floor, and the plane came out
+// along the line to that corner with a gap of -3.5 m, so the position update
+// threw the ball through a wall. The plane must be the floor's top.
+TEST(SeparatingPlane, BallOverALargeFaceGetsThatFace) {
+  const ConvexPart floor = ConvexPart::make_polyhedron(ConvexPolyhedron::box(Vec3(2.5, 2.5, 0.25)));
+  const ConvexPart ball = ConvexPart::make_sphere(Vec3::Zero(), 0x1.ac95f56cd2568p-3);
+  const Pose floor_pose{Vec3(0, 0, -0.25), Quat::Identity()};
+  const Pose ball_pose{Vec3(-0x1.999999a4362dap-2, 0x1.9999998efb921p-2, 0x1.e3fc69edf07e2p-2),
+                       Quat(0x1.3d64d6fe3408cp-2, -0x1.0ad42d2d43bbdp-1, -0x1.e4198f88fca7ep-4, -0x1.929dc71c81009p-1)};
+  PairCache cache;
+  NarrowPhaseScratch scratch;
+  const SeparatingPlane plane =
+      separating_plane(PlacedPart(floor, floor_pose), PlacedPart(ball, ball_pose), cache, scratch);
+  // Within GJK's own tilt of 1e-9 (which moves the far corners by 6e-9).
+  EXPECT_LT((plane.n - Vec3::UnitZ()).norm(), 1e-8);
+  EXPECT_NEAR(plane.distance, ball_pose.position.z() - ball.radius, 1e-8);
+}
+
 }  // namespace
 }  // namespace oba::collision

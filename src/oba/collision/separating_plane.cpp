@@ -79,12 +79,26 @@ SeparatingPlane separating_plane(const PlacedPart& a, const PlacedPart& b, PairC
     // fixed start. The features contain the true closest points, so the
     // distance is unchanged, and since they do not depend on the path GJK
     // took, a warm query returns bit for bit what a cold one does.
+    //
+    // n0 is only as exact as GJK's v: a tilt of 1e-9 across a 5 m floor
+    // moves its far vertices by more than the 1e-9 band, and the feature
+    // then misses part of the closest face (one corner of the floor instead
+    // of its top): the distance between such features is longer than GJK's,
+    // which bounds the true distance from above. Then the band widens a
+    // thousandfold, at most three times, and GJK's own answer stands if no
+    // band gives features as close as that.
     const Vec3 n0 = g.v.normalized();
-    const double eps = 1e-9 * cache.gjk.scale;
-    feature_along(a, n0, eps, scratch.feature_a);
-    feature_along(b, -n0, eps, scratch.feature_b);
-    const GjkResult canonical = gjk_between_features(a, scratch.feature_a, b, scratch.feature_b, cache.gjk.scale);
-    if (canonical.status == GjkResult::Status::kSeparated) g = canonical;
+    const double gjk_distance2 = g.v.squaredNorm();
+    for (double eps = 1e-9 * cache.gjk.scale; eps <= 1e-3 * cache.gjk.scale; eps *= 1e3) {
+      feature_along(a, n0, eps, scratch.feature_a);
+      feature_along(b, -n0, eps, scratch.feature_b);
+      const GjkResult canonical = gjk_between_features(a, scratch.feature_a, b, scratch.feature_b, cache.gjk.scale);
+      if (canonical.status == GjkResult::Status::kSeparated &&
+          canonical.v.squaredNorm() <= gjk_distance2 * (1.0 + 1e-12)) {
+        g = canonical;
+        break;
+      }
+    }
     SeparatingPlane plane = plane_along(a, b, g.v.normalized());
     // A non-positive gap between polyhedra happens only at the touching
     // limit; the separating axes decide it below.
