@@ -20,6 +20,9 @@ constexpr double kObjectiveFloor = 1e-14;
 // keeps its far end within n/10 of that tolerance of where it should be.
 constexpr double kJointTolerance = 0.1;
 
+// The relative duality gap a stalled position QP may keep (stage_qp.h).
+constexpr double kStalledGap = 1e-6;
+
 // How far body b may still move towards anything: its distance to the
 // target plus the sweep of its farthest point by the remaining rotation.
 double reach_of(const World& world, const Body& b, const Pose& target) {
@@ -177,7 +180,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       converged = true;
       break;
     }
-    const qp::Result result = solve_polished(*solver_, problem_);
+    const qp::Result result = solve_polished(*solver_, problem_, kStalledGap);
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, static_cast<int>(pairs_.size()), result);
     if (result.status == qp::Status::Optimal && result.x.allFinite()) {

@@ -1,6 +1,8 @@
 // How the three stages solve their QPs: tight tolerances, then polishing.
 #pragma once
 
+#include <algorithm>
+
 #include "oba/qp/polish.h"
 #include "oba/qp/solver.h"
 
@@ -32,7 +34,14 @@ inline qp::Settings stage_qp_settings() {
 
 // Solves and polishes (qp/polish.h): the active rows solved exactly, so that
 // resting contacts hold bodies exactly where they are.
-inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem) {
+//
+// `stalled_gap` is the relative duality gap a stalled solve may keep when
+// polishing fails (its residuals must still meet the QP layer's default
+// accuracy): the default accuracy's own for the response stages, looser for
+// the position update, whose loop solves again from wherever the QP leaves
+// it and needs feasibility, not the last digits of optimality (a pile's
+// position QP can stall at a gap of 1.4e-8 with exact feasibility).
+inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem, double stalled_gap = 0.0) {
   qp::Result result = solver.solve(problem);
   if (result.status == qp::Status::IterationLimit) {
     // Stalled near the optimum: take it if polishing confirms it, or if it
@@ -40,7 +49,7 @@ inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem)
     const qp::Settings usual;
     const qp::Residuals& r = result.residuals;
     const bool accurate = r.primal_relative <= usual.eps_primal && r.dual_relative <= usual.eps_dual &&
-                          r.gap_relative <= usual.eps_gap;
+                          r.gap_relative <= std::max(usual.eps_gap, stalled_gap);
     result.status = qp::Status::Optimal;
     if (!qp::polish(problem, result) && !accurate) result.status = qp::Status::IterationLimit;
     return result;
