@@ -68,23 +68,26 @@ Pose RetroactiveDetection::pose_at(const World& world, int body, double t) const
   return free_flight_target(b, h);
 }
 
-collision::SeparatingPlane RetroactiveDetection::plane_at(const World& world, Pair& pair, double t) {
-  ++queries_;
+std::array<collision::PlacedPart, 2> RetroactiveDetection::placed_at(const World& world, const Pair& pair,
+                                                                     double t) const {
   const Part& pa = parts_[static_cast<size_t>(pair.part_a)];
   const Part& pb = parts_[static_cast<size_t>(pair.part_b)];
   const ConvexPart& ca = world.shape_of(world.bodies[static_cast<size_t>(pa.body)]).parts()[static_cast<size_t>(pa.part)];
   const ConvexPart& cb = world.shape_of(world.bodies[static_cast<size_t>(pb.body)]).parts()[static_cast<size_t>(pb.part)];
-  const collision::PlacedPart a(ca, pose_at(world, pa.body, t), pa.body, pa.part);
-  const collision::PlacedPart b(cb, pose_at(world, pb.body, t), pb.body, pb.part);
+  return {collision::PlacedPart(ca, pose_at(world, pa.body, t), pa.body, pa.part),
+          collision::PlacedPart(cb, pose_at(world, pb.body, t), pb.body, pb.part)};
+}
+
+collision::SeparatingPlane RetroactiveDetection::plane_at(const World& world, Pair& pair, double t) {
+  ++queries_;
+  const auto [a, b] = placed_at(world, pair, t);
   return collision::separating_plane(a, b, pair.cache, scratch_);
 }
 
 void RetroactiveDetection::sweep(const World& world, int body) {
   const Body& b = world.bodies[static_cast<size_t>(body)];
   const double t = body_time_[static_cast<size_t>(body)];
-  const int end = body + 1 < static_cast<int>(first_part_.size()) ? first_part_[static_cast<size_t>(body) + 1]
-                                                                  : static_cast<int>(parts_.size());
-  for (int i = first_part_[static_cast<size_t>(body)]; i < end; ++i) {
+  for (int i = first_part_[static_cast<size_t>(body)]; i < first_part_[static_cast<size_t>(body) + 1]; ++i) {
     Part& p = parts_[static_cast<size_t>(i)];
     const ConvexPart& part = world.shape_of(b).parts()[static_cast<size_t>(p.part)];
     if (!b.is_dynamic()) {
@@ -170,9 +173,7 @@ Vec3 RetroactiveDetection::velocity_at(const Body& b, int body, double t) const 
 }
 
 void RetroactiveDetection::schedule_body(const World& world, int body, double t0, int skip) {
-  const int end = body + 1 < static_cast<int>(first_part_.size()) ? first_part_[static_cast<size_t>(body) + 1]
-                                                                  : static_cast<int>(parts_.size());
-  for (int i = first_part_[static_cast<size_t>(body)]; i < end; ++i) {
+  for (int i = first_part_[static_cast<size_t>(body)]; i < first_part_[static_cast<size_t>(body) + 1]; ++i) {
     for (int j = 0; j < static_cast<int>(parts_.size()); ++j) {
       const int other = parts_[static_cast<size_t>(j)].body;
       if (other == skip || !sees(world, i, j)) continue;
@@ -215,12 +216,7 @@ void RetroactiveDetection::collide(World& world, const Event& e, RetroactiveStat
   advance(world, a, e.time);
   advance(world, b, e.time);
   const collision::SeparatingPlane plane = plane_at(world, pair, e.time);
-  const Part& pa = parts_[static_cast<size_t>(pair.part_a)];
-  const Part& pb = parts_[static_cast<size_t>(pair.part_b)];
-  const collision::PlacedPart part_a(world.shape_of(world.bodies[static_cast<size_t>(a)]).parts()[static_cast<size_t>(pa.part)],
-                                     world.bodies[static_cast<size_t>(a)].pose(), a, pa.part);
-  const collision::PlacedPart part_b(world.shape_of(world.bodies[static_cast<size_t>(b)]).parts()[static_cast<size_t>(pb.part)],
-                                     world.bodies[static_cast<size_t>(b)].pose(), b, pb.part);
+  const auto [part_a, part_b] = placed_at(world, pair, e.time);
   contacts_.clear();
   collision::find_contact_points(part_a, part_b, plane, world.settings.solver.contact_tolerance, contact_scratch_,
                                  contacts_);
@@ -295,7 +291,7 @@ RetroactiveStats RetroactiveDetection::run(World& world, double dt, PositionTarg
   }
 
   parts_.clear();
-  first_part_.resize(n);
+  first_part_.resize(n + 1);
   for (size_t i = 0; i < n; ++i) {
     first_part_[i] = static_cast<int>(parts_.size());
     const std::vector<ConvexPart>& parts = world.shape_of(world.bodies[i]).parts();
@@ -303,6 +299,7 @@ RetroactiveStats RetroactiveDetection::run(World& world, double dt, PositionTarg
       parts_.push_back(Part{static_cast<int>(i), static_cast<int>(k), reach_of(parts[k]), {}});
     }
   }
+  first_part_[n] = static_cast<int>(parts_.size());
   for (size_t i = 0; i < n; ++i) sweep(world, static_cast<int>(i));
 
   // The pairs whose swept boxes meet: sweep and prune along x, then each

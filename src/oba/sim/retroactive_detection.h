@@ -36,6 +36,7 @@
 //   warning and every remaining pair is left to OBA.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -106,6 +107,9 @@ class RetroactiveDetection {
   };
 
   Pose pose_at(const World& world, int body, double t) const;
+  // The pair's two parts (part_a's first) at time t on their free
+  // trajectories; a body already advanced to t is at its own pose.
+  std::array<collision::PlacedPart, 2> placed_at(const World& world, const Pair& pair, double t) const;
   collision::SeparatingPlane plane_at(const World& world, Pair& pair, double t);
   void sweep(const World& world, int body);
   void schedule(const World& world, int pair, double t0);
@@ -128,7 +132,9 @@ class RetroactiveDetection {
 
   MomentumUpdate momentum_;
   std::vector<Part> parts_;
-  std::vector<int> first_part_;  // per body, its first entry in parts_ (parts are contiguous)
+  // Per body, its first entry in parts_, then parts_.size(): body i's parts
+  // are [first_part_[i], first_part_[i + 1]).
+  std::vector<int> first_part_;
   std::vector<Pair> pairs_;
   std::unordered_map<std::uint64_t, int> pair_index_;  // part indices → pairs_
   std::unordered_map<std::uint64_t, int> collided_;    // body pair → collisions this frame (−1: blind)
