@@ -23,14 +23,20 @@ constexpr double kJointTolerance = 0.1;
 // The relative duality gap a stalled position QP may keep (stage_qp.h).
 constexpr double kStalledGap = 1e-6;
 
-// How far body b may still move towards anything: its distance to the
-// target plus the sweep of its farthest point by the remaining rotation.
-double reach_of(const World& world, const Body& b, const Pose& target) {
-  if (!b.is_dynamic() || !world.settings.solver.look_ahead) return 0.0;
+// How far body b may still move: its displacement to the target, and the
+// sweep of its farthest point by the remaining rotation.
+BodyReach reach_of(const World& world, const Body& b, const Pose& target) {
+  if (!b.is_dynamic() || !world.settings.solver.look_ahead) return {};
   Vec3 dx, dr;
   target_perturbation(b.pose(), target, dx, dr);
-  return dx.norm() + dr.norm() * world.shape_of(b).radius();
+  return {dx, dr.norm() * world.shape_of(b).radius()};
 }
+
+// How much closer the bodies of a pair may come on their way to the targets:
+// the relative displacement plus both sweeps. Bodies that move together do
+// not approach each other; a bound of each body's own distance (|Δx_a| +
+// |Δx_b|) made every neighbour of a falling grid of spheres a close pair.
+double pair_reach(const BodyReach& a, const BodyReach& b) { return (a.shift - b.shift).norm() + a.sweep + b.sweep; }
 
 }  // namespace
 
@@ -55,13 +61,13 @@ double PositionUpdate::objective(const World& world, const PositionTargets& targ
   return total;
 }
 
-int PositionUpdate::detect(const World& world, const std::vector<double>& reach, double& max_excess) {
+int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& reach, double& max_excess) {
   const SolverSettings& s = world.settings.solver;
   poses_.resize(world.bodies.size());
-  double max_reach = 0.0;
+  double max_reach = 0.0;  // bounds every pair's reach by twice itself
   for (size_t i = 0; i < world.bodies.size(); ++i) {
     poses_[i] = world.bodies[i].pose();
-    max_reach = std::max(max_reach, reach[i]);
+    max_reach = std::max(max_reach, reach[i].shift.norm() + reach[i].sweep);
   }
 
   // Find current close pairs and add them to S (Table 1, first step).
@@ -71,7 +77,7 @@ int PositionUpdate::detect(const World& world, const std::vector<double>& reach,
     const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
     auto it = index_.find(cp.parts);
     if (it == index_.end()) {
-      if (cp.plane.distance >= s.close_distance + reach[a] + reach[b]) continue;
+      if (cp.plane.distance >= s.close_distance + pair_reach(reach[a], reach[b])) continue;
       it = index_.emplace(cp.parts, static_cast<int>(pairs_.size())).first;
       ClosePair fresh;
       fresh.parts = cp.parts;
@@ -93,7 +99,7 @@ int PositionUpdate::detect(const World& world, const std::vector<double>& reach,
     const collision::PlacedPart pb = collision::place(world, poses_, pp.body_b, pp.part_b);
     if (seen[k] == 0) pair.plane = collision::separating_plane(pa, pb, detector_.cache(pp), detector_.scratch());
     collision::tangent_frame(pair.plane.n, pair.nx, pair.ny);
-    const double look_ahead = reach[static_cast<size_t>(pp.body_a)] + reach[static_cast<size_t>(pp.body_b)];
+    const double look_ahead = pair_reach(reach[static_cast<size_t>(pp.body_a)], reach[static_cast<size_t>(pp.body_b)]);
     collision::find_critical_vertices(pa, pb, pair.plane, s.slab_width + look_ahead, critical_scratch_);
     for (int v : critical_scratch_.a) added += ClosePair::add_critical(pair.critical_a, v) ? 1 : 0;
     for (int v : critical_scratch_.b) added += ClosePair::add_critical(pair.critical_b, v) ? 1 : 0;
@@ -135,7 +141,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
   index_.clear();
 
   std::vector<std::vector<Pose>> history;  // iterates to roll back to
-  std::vector<double> reach(world.bodies.size(), 0.0);
+  std::vector<BodyReach> reach(world.bodies.size());
   auto current_poses = [&] {
     std::vector<Pose> p(world.bodies.size());
     for (size_t i = 0; i < p.size(); ++i) p[i] = world.bodies[i].pose();
@@ -228,7 +234,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
 const std::vector<collision::Contact>& PositionUpdate::find_current_contacts(const World& world) {
   pairs_.clear();
   index_.clear();
-  const std::vector<double> no_reach(world.bodies.size(), 0.0);
+  const std::vector<BodyReach> no_reach(world.bodies.size());
   double excess = 0.0;
   detect(world, no_reach, excess);
   return find_contacts(world);

@@ -47,6 +47,13 @@
 
 namespace oba {
 
+// How far a body may still move before it reaches its target (the
+// look-ahead of the close-pair search, docs/position-update.md).
+struct BodyReach {
+  Vec3 shift = Vec3::Zero();  // translation to the target
+  double sweep = 0.0;         // farthest point's travel under the remaining rotation
+};
+
 struct PositionUpdateStats {
   int close_pairs = 0;
   int critical_vertices = 0;
@@ -93,7 +100,7 @@ class PositionUpdate {
  private:
   // Finds close pairs, recomputes every plane and grows C; returns the
   // number of critical vertices added and sets the deepest overlap.
-  int detect(const World& world, const std::vector<double>& reach, double& max_overlap);
+  int detect(const World& world, const std::vector<BodyReach>& reach, double& max_overlap);
   void apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x);
 
   std::unique_ptr<qp::Solver> solver_;
