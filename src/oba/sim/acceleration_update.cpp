@@ -14,6 +14,10 @@ namespace {
 // leaves them at v⁺ = 0 to its tolerance, orders of magnitude below.
 constexpr double kStaticVelocity = 1e-6;
 
+// A cone row is tight when side·(a(q) − â(q)) is at most this, relative to
+// |a(q)| + |â(q)| + |g|.
+constexpr double kTightTolerance = 1e-7;
+
 // Acceleration of a body's material point beyond a + α × r: the centripetal
 // ω × (ω × r) and the gyroscopic γ × r with γ = −I⁻¹(ω × I ω), which the
 // rotation of an asymmetric body has even without torque.
@@ -75,6 +79,7 @@ void AccelerationUpdate::build(const World& world, std::span<const collision::Co
   };
 
   contact_var_.clear();
+  cone_row_.clear();
   for (size_t i = 0; i < contacts.size(); ++i) {
     const collision::Contact& c = contacts[i];
     const int av = builder_.add_variable();
@@ -90,6 +95,7 @@ void AccelerationUpdate::build(const World& world, std::span<const collision::Co
     add_point_acceleration(row, c.body_a, c.point, 1.0);
 
     const double mu = friction_[i];
+    cone_row_.push_back(mu > 0.0 ? builder_.num_rows() : -1);
     if (mu > 0.0) {
       for (int h = 0; h < 8; ++h) {
         const Vec3 side = acceleration_cone_side(c, mu, h);
@@ -150,11 +156,21 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     friction_[i] = combined_friction(world.material_of(any_a), world.material_of(any_b));
   }
 
+  // The cone iteration. The problem is built once: between solves only the
+  // lower bounds side·â(q) of the cone rows of moved tips change, so they
+  // are rewritten in place and the QP layer keeps its symbolic analysis.
+  // Each re-solve starts from the previous solution (the warm start cuts the
+  // interior-point iterations by about a quarter here). The iteration stops
+  // when no side case is left, or when no tip moved by more than the
+  // tolerance of the tight/slack test: a smaller move is below what that
+  // test resolves, and the iteration would only creep at that level
+  // (docs/contact-response.md).
   const int iterations = std::max(1, world.settings.solver.acceleration_iterations);
   qp::Result result, solved_result;
   bool solved = false;
+  build(world, contacts);
   for (int it = 0; it < iterations; ++it) {
-    build(world, contacts);
+    if (it > 0) solver_->set_warm_start(solved_result.x, solved_result.y, solved_result.z);
     result = solve_polished(*solver_, problem_);
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kAcceleration, problem_, static_cast<int>(contacts.size()), result);
@@ -167,11 +183,12 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     for (size_t i = 0; i < contacts.size(); ++i) contact_accel_[i] = result.x.segment<3>(contact_var_[i]);
     // Classify each cone: tip (all rows tight), interior (all slack), or side.
     int side_cases = 0;
+    bool moved = false;  // a tip moved by more than the classification tolerance
     for (size_t i = 0; i < contacts.size(); ++i) {
       if (friction_[i] <= 0.0) continue;
       const collision::Contact& c = contacts[i];
       const Vec3 d = contact_accel_[i] - tips_[i];
-      const double tol = 1e-7 * (contact_accel_[i].norm() + tips_[i].norm() + world.settings.gravity.norm());
+      const double tol = kTightTolerance * (contact_accel_[i].norm() + tips_[i].norm() + world.settings.gravity.norm());
       int tight = 0;
       for (int h = 0; h < 8; ++h) {
         const Vec3 side = acceleration_cone_side(c, friction_[i], h);
@@ -179,11 +196,15 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
       }
       if (tight > 0 && tight < 8) {
         ++side_cases;
-        tips_[i] = contact_accel_[i] - c.n.dot(contact_accel_[i]) * c.n;  // (24)
+        const Vec3 tip = contact_accel_[i] - c.n.dot(contact_accel_[i]) * c.n;  // (24)
+        if ((tip - tips_[i]).norm() > tol) moved = true;
+        tips_[i] = tip;
+        for (int h = 0; h < 8; ++h)
+          problem_.l[cone_row_[i] + h] = acceleration_cone_side(c, friction_[i], h).dot(tips_[i]);
       }
     }
     stats.side_cases = side_cases;
-    if (side_cases == 0) break;
+    if (side_cases == 0 || !moved) break;
   }
   if (solved) {
     for (int b : bodies_.bodies()) {

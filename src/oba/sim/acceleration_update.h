@@ -17,8 +17,10 @@
 // contact in one frame. After a solve, a contact whose cone rows are mixed,
 // some tight and some slack (the non-physical "side" case), has its tip
 // moved under a(q): â(q) ← a(q) − (n·a(q)) n (24), and the QP is solved
-// again, at most `acceleration_iterations` times (3 by default, as the paper
-// found enough).
+// again, at most `acceleration_iterations` times (20 by default; the paper
+// used 3), until no side case is left or no tip moved by more than the
+// tolerance of the tight/slack test. The QP is built once per call: re-solves
+// rewrite the moved cones' row bounds and start from the previous solution.
 //
 // α is the angular acceleration due to contact torques, τ = I α: the
 // torque-free part of the rotation (the tumbling of an asymmetric body) is
@@ -40,7 +42,7 @@ namespace oba {
 
 struct AccelerationUpdateStats {
   int qps = 0;
-  int side_cases = 0;  // left after the last iteration
+  int side_cases = 0;  // left after the last iteration (at the cap, or tips that no longer move)
   int warnings = 0;
   double seconds = 0.0;
 };
@@ -75,6 +77,7 @@ class AccelerationUpdate {
   std::vector<Vec3> tips_;         // â(q) per contact
   std::vector<double> friction_;   // μ per contact
   std::vector<int> contact_var_;   // first variable of a(q) per contact
+  std::vector<int> cone_row_;      // first of the 8 cone rows per contact, -1 if frictionless
   std::vector<Vec3> contact_accel_;
 };
 
