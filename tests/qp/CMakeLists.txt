@@ -7,6 +7,7 @@ oba_add_test(qp_test
     infeasibility_test.cpp
     warm_start_test.cpp
     stall_test.cpp
+    kkt_system_test.cpp
     synthetic_position_update.cpp
   LIBS oba_qp)
 
