@@ -1,4 +1,4 @@
-// KktSystem::solve: iterative refinement reaches its stated tolerance,
+// KktSystem::solve: iterative refinement reaches at least
 // ‖K₀ sol − b‖∞ ≤ 1e-14 + 1e-13·‖b‖∞ (docs/qp.md), on an ill-conditioned
 // quasi-definite system of the kind late interior-point iterations produce,
 // and is deterministic.

@@ -9,15 +9,6 @@ namespace oba::qp {
 
 namespace {
 
-// Iterative refinement stops once ‖K₀ sol − b‖∞ ≤ abstol + reltol·‖b‖∞
-// (Clarabel's rule; its reltol default 1e-13, but abstol 1e-14 instead of
-// 1e-12, since the first block's residual goes straight into the dual
-// residual and the stages ask for 1e-12), or once a step no longer lowers the
-// residual (not Clarabel's stop ratio of 5: the Farkas certificates of
-// infeasible problems need the slow steps). See docs/qp.md.
-constexpr double kRefinementAbsTol = 1e-14;
-constexpr double kRefinementRelTol = 1e-13;
-
 bool same_pattern(const SparseMatrix& M, const std::vector<int>& outer, const std::vector<int>& inner) {
   const auto nnz = static_cast<std::size_t>(M.nonZeros());
   return outer.size() == static_cast<std::size_t>(M.outerSize()) + 1 && inner.size() == nnz &&
@@ -109,8 +100,6 @@ void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A) {
   sol_.resize(size);
   residual_.resize(size);
   correction_.resize(size);
-  candidate_.resize(size);
-  candidate_residual_.resize(size);
   permuted_.resize(size);
   product_.resize(size);
 }
@@ -146,34 +135,28 @@ double KktSystem::solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Ei
                         int max_refinement_steps) {
   rhs_.head(n_) = bx;
   rhs_.tail(m_) = by;
-  const double rhs_norm = rhs_.lpNorm<Eigen::Infinity>();
-  const double tolerance = kRefinementAbsTol + kRefinementRelTol * rhs_norm;
+  const double scale = std::max(1.0, rhs_.lpNorm<Eigen::Infinity>());
   sol_.setZero();
   residual_ = rhs_;
-  double error = rhs_norm;
-  // Step 0 is the plain solve with the regularised factors; each further step
-  // solves for the residual against the unregularised K₀ (docs/qp.md).
-  for (int step = 0; step <= max_refinement_steps && error > tolerance; ++step) {
+  double error = residual_.lpNorm<Eigen::Infinity>() / scale;
+  for (int step = 0; step <= max_refinement_steps && error > 1e-15; ++step) {
     permuted_.noalias() = perm_ * residual_;
     correction_ = ldlt_.solve(permuted_);
     permuted_.noalias() = perm_inverse_ * correction_;
-    candidate_ = sol_ + permuted_;
-    multiply_unregularised(candidate_, product_);
-    candidate_residual_ = rhs_ - product_;
-    const double next = candidate_residual_.lpNorm<Eigen::Infinity>();
-    // Refinement converges linearly; once a step stops gaining, the rest
-    // would only add noise. A step is kept only if it gained.
-    if (step == 0 || next < error) {
-      sol_.swap(candidate_);
-      residual_.swap(candidate_residual_);
+    sol_ += permuted_;
+    multiply_unregularised(sol_, product_);
+    residual_ = rhs_ - product_;
+    const double next = residual_.lpNorm<Eigen::Infinity>() / scale;
+    // Refinement converges linearly; once it stalls, further steps only add noise.
+    if (next >= error && step > 0) {
       error = next;
-    } else {
       break;
     }
+    error = next;
   }
   x = sol_.head(n_);
   y = sol_.tail(m_);
-  return error / std::max(1.0, rhs_norm);
+  return error;
 }
 
 }  // namespace oba::qp

@@ -39,10 +39,8 @@ class KktSystem {
   bool factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta);
 
   /// Solves K₀ [x; y] = [bx; by] with K₀ the unregularised matrix (ρ = δ = 0),
-  /// by the regularised factorisation plus iterative refinement, which stops
-  /// at ‖K₀ sol − b‖∞ ≤ 1e-14 + 1e-13·‖b‖∞ or when a step no longer gains
-  /// (docs/qp.md). Returns the relative residual ‖K₀ sol − b‖∞ / max(1, ‖b‖∞)
-  /// reached.
+  /// by the regularised factorisation plus iterative refinement. Returns the
+  /// relative residual ‖K₀ sol − b‖∞ / max(1, ‖b‖∞) reached.
   double solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Eigen::VectorXd& x, Eigen::VectorXd& y,
                int max_refinement_steps = 10);
 
@@ -67,7 +65,7 @@ class KktSystem {
   bool analysed_ = false;
   int analyses_ = 0;
   // Work vectors.
-  Eigen::VectorXd rhs_, sol_, residual_, correction_, permuted_, product_, candidate_, candidate_residual_;
+  Eigen::VectorXd rhs_, sol_, residual_, correction_, permuted_, product_;
 };
 
 }  // namespace oba::qp
