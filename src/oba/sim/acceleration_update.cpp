@@ -174,7 +174,15 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     result = solve_polished(*solver_, problem_);
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kAcceleration, problem_, static_cast<int>(contacts.size()), result);
-    if (result.status != qp::Status::Optimal || !result.x.allFinite()) {
+    const auto failed = [](const qp::Result& r) { return r.status != qp::Status::Optimal || !r.x.allFinite(); };
+    if (failed(result) && it > 0) {
+      // A warm start can leave the interior-point method too close to the
+      // boundary to recover; the cold start is the reference.
+      result = solve_polished(*solver_, problem_);
+      ++stats.qps;
+      if (log_ != nullptr) log_->add(QpStage::kAcceleration, problem_, static_cast<int>(contacts.size()), result);
+    }
+    if (failed(result)) {
       ++stats.warnings;
       break;
     }
