@@ -69,6 +69,7 @@ class AccelerationUpdate {
   void build(const World& world, std::span<const collision::Contact> contacts);
 
   std::unique_ptr<qp::Solver> solver_;
+  std::unique_ptr<qp::Solver> fallback_;  // Clp, made when the first solve fails
   QpLog* log_ = nullptr;
   qp::ProblemBuilder builder_;
   qp::Problem problem_;
