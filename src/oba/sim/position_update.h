@@ -15,8 +15,9 @@
 //
 // Decisions where the paper is silent (docs/position-update.md):
 // - "Close" and the critical slab look ahead: a pair is close when its gap is
-//   below close_distance plus how far its two bodies still have to go to
-//   their targets, and the slab widens by the same amount, so that a body
+//   below close_distance plus how much closer its two bodies may still come
+//   on their way to their targets (their relative displacement plus their
+//   rotation sweeps), and the slab widens by the same amount, so that a body
 //   falling fast onto another already has its lower vertices constrained
 //   in the first QP instead of learning them after passing through.
 // - The loop stops at the first iteration whose fresh geometry shows: the
