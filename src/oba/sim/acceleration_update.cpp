@@ -174,22 +174,15 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kAcceleration, problem_, static_cast<int>(contacts.size()), result);
   };
-  const auto failed = [](const qp::Result& r) { return r.status != qp::Status::Optimal || !r.x.allFinite(); };
   for (int it = 0; it < iterations; ++it) {
     if (it > 0) solver_->set_warm_start(solved_result.x, solved_result.y, solved_result.z);
     solve_with(*solver_);
     // A warm start can leave the interior-point method too close to the
     // boundary to recover; the cold start is the reference.
-    if (failed(result) && it > 0) solve_with(*solver_);
-    if (failed(result)) {
-      // The interior-point method can stall on a degenerate cone QP (seen at
-      // gaps of 1e-4 to 0.1 after its 100 iterations, on QPs of a few
-      // hundred variables); the reference backend then gets the answer
-      // rather than leaving the bodies in free fall.
-      if (fallback_ == nullptr) fallback_ = qp::make_solver(qp::Backend::Clp, stage_qp_settings());
-      solve_with(*fallback_);
-    }
-    if (failed(result)) {
+    if (stage_failed(result) && it > 0) solve_with(*solver_);
+    // Rather than leave the bodies in free fall, the reference backend.
+    if (stage_failed(result)) solve_with(fallback_solver(fallback_));
+    if (stage_failed(result)) {
       ++stats.warnings;
       break;
     }

@@ -69,7 +69,7 @@ class AccelerationUpdate {
   void build(const World& world, std::span<const collision::Contact> contacts);
 
   std::unique_ptr<qp::Solver> solver_;
-  std::unique_ptr<qp::Solver> fallback_;  // Clp, made when the first solve fails
+  std::unique_ptr<qp::Solver> fallback_;  // Clp, made when a solve fails (stage_qp.h)
   QpLog* log_ = nullptr;
   qp::ProblemBuilder builder_;
   qp::Problem problem_;

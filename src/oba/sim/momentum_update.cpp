@@ -183,12 +183,17 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
   stats.kinetic_before = kinetic_energy_of(world, bodies_.bodies());
 
   qp::Result result;
-  for (Bounce bounce : {Bounce::kRestitution, Bounce::kPlastic, Bounce::kFrictionless, Bounce::kSoft}) {
-    build(world, contacts, joints, bounce);
-    result = solve_polished(*solver_, problem_);
+  const auto solve_with = [&](qp::Solver& solver) {
+    result = solve_polished(solver, problem_);
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kMomentum, problem_, static_cast<int>(contacts.size()), result);
-    if (result.status == qp::Status::Optimal && result.x.allFinite()) {
+  };
+  for (Bounce bounce : {Bounce::kRestitution, Bounce::kPlastic, Bounce::kFrictionless, Bounce::kSoft}) {
+    build(world, contacts, joints, bounce);
+    solve_with(*solver_);
+    // The reference backend before a weaker bounce law (stage_qp.h).
+    if (stage_failed(result)) solve_with(fallback_solver(fallback_));
+    if (!stage_failed(result)) {
       const double after = 0.5 * result.x.dot(problem_.P.selfadjointView<Eigen::Upper>() * result.x);
       if (bounce == Bounce::kFrictionless || bounce == Bounce::kSoft ||
           after <= stats.kinetic_before * (1.0 + 1e-12) + 1e-300) {
@@ -199,7 +204,7 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
     }
     ++stats.warnings;
   }
-  if (result.status == qp::Status::Optimal && result.x.allFinite()) {
+  if (!stage_failed(result)) {
     for (int b : bodies_.bodies()) {
       Body& body = world.bodies[static_cast<size_t>(b)];
       const int v = bodies_.variable(b);

@@ -79,6 +79,7 @@ class MomentumUpdate {
              Bounce bounce);
 
   std::unique_ptr<qp::Solver> solver_;
+  std::unique_ptr<qp::Solver> fallback_;  // Clp, made when a solve fails (stage_qp.h)
   QpLog* log_ = nullptr;
   qp::ProblemBuilder builder_;
   qp::Problem problem_;

@@ -58,4 +58,16 @@ inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem,
   return result;
 }
 
+// Whether a stage's solve gave no usable answer.
+inline bool stage_failed(const qp::Result& r) { return r.status != qp::Status::Optimal || !r.x.allFinite(); }
+
+// The reference backend for a response QP the interior-point method could
+// not solve: it can stall on a degenerate cone QP (seen at duality gaps of
+// 1e-4 to 0.1 after its 100 iterations, on QPs of a few hundred variables,
+// in 3 of the 50 long random piles). Made on first need.
+inline qp::Solver& fallback_solver(std::unique_ptr<qp::Solver>& fallback) {
+  if (fallback == nullptr) fallback = qp::make_solver(qp::Backend::Clp, stage_qp_settings());
+  return *fallback;
+}
+
 }  // namespace oba
