@@ -189,7 +189,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     const qp::Result result = solve_polished(*solver_, problem_, kStalledGap);
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, static_cast<int>(pairs_.size()), result);
-    if (result.status == qp::Status::Optimal && result.x.allFinite()) {
+    if (!stage_failed(result)) {
       history.push_back(current_poses());
       apply_step(world, targets, result.x);
       objective_before_step = objective_now;
