@@ -8,6 +8,7 @@
 
 #include "oba/collision/close_pairs.h"
 #include "oba/sim/simulation.h"
+#include "random_pile.h"
 #include "test_world.h"
 
 namespace oba {
@@ -88,6 +89,8 @@ TEST(PositionUpdate, InfeasibleQpRollsBackAndStillConverges) {
   PositionTargets t = targets_at_current(w);
   t.pose[a].position = Vec3::Zero();
   t.pose[b].position = Vec3::Zero();
+  // Every QP goes to the solver, so that its second one fails.
+  w.settings.solver.active_set_guess = false;
   PositionUpdate update(std::make_unique<FailingSolver>(2));
   const PositionUpdateStats stats = update.run(w, t);
   EXPECT_EQ(stats.rollbacks, 1);
@@ -184,6 +187,39 @@ TEST(PositionUpdate, JointedChainKeepsItsJointsTogether) {
   }
   // It swung: the far end is well below the pivot.
   EXPECT_LT(w.bodies[2].x.z(), -0.5);
+}
+
+// The shortcut of solving a QP from the last QP's active set
+// (solver.active_set_guess, qp::polish_guess) must give the positions that
+// the interior-point solver gives, and must be taken: a settling pile's
+// later QPs are its case.
+TEST(PositionUpdate, TheLastActiveSetGivesTheSolversPositions) {
+  World pile = test::random_pile(3, 24);
+  Simulation sim(pile);
+  for (int f = 0; f < 15; ++f) sim.step();
+  // Free-flight targets from the settled state, one frame on.
+  PositionTargets t = targets_at_current(pile);
+  const double dt = pile.settings.frame_time;
+  for (size_t i = 0; i < pile.bodies.size(); ++i) {
+    const Body& b = pile.bodies[i];
+    if (b.is_dynamic()) t.pose[i].position = b.x + dt * b.velocity() + 0.5 * dt * dt * pile.settings.gravity;
+  }
+  World with = pile, without = pile;
+  without.settings.solver.active_set_guess = false;
+  QpLog log;
+  PositionUpdate guessing(qp::Backend::Oba), solving(qp::Backend::Oba);
+  guessing.set_log(&log);
+  const PositionUpdateStats a = guessing.run(with, t);
+  const PositionUpdateStats b = solving.run(without, t);
+  EXPECT_EQ(a.warnings, 0);
+  EXPECT_EQ(b.warnings, 0);
+  int guessed = 0;
+  for (const QpRecord& r : log.records) guessed += r.iterations == 0 ? 1 : 0;
+  EXPECT_GE(guessed, 1) << "of " << log.records.size() << " QPs";
+  for (size_t i = 0; i < pile.bodies.size(); ++i) {
+    EXPECT_LE((with.bodies[i].x - without.bodies[i].x).norm(), 1e-6) << pile.bodies[i].name;
+  }
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * std::max(1.0, b.objective));
 }
 
 }  // namespace

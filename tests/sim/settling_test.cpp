@@ -3,6 +3,7 @@
 // a chain of sticks swings without stretching or gaining energy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "oba/collision/close_pairs.h"
@@ -19,8 +20,13 @@ int add_static(World& w, const Vec3& half, const Vec3& x, const Quat& q = Quat::
   return i;
 }
 
+// The position update's guarantee (docs/position-update.md): no pair
+// overlaps by more than overlap_tolerance times the smaller diameter.
 void expect_no_overlap(const World& w, int frame) {
-  for (const auto& o : collision::find_overlaps(w, 1e-6)) {
+  for (const auto& o : collision::find_overlaps(w, 1e-9)) {
+    const double diameter = std::min(w.shape_of(w.bodies[static_cast<size_t>(o.body_a)]).diameter(),
+                                     w.shape_of(w.bodies[static_cast<size_t>(o.body_b)]).diameter());
+    if (o.depth <= w.settings.solver.overlap_tolerance * diameter) continue;
     ADD_FAILURE() << "frame " << frame << ": " << w.bodies[o.body_a].name << " and " << w.bodies[o.body_b].name
                   << " overlap by " << o.depth;
   }

@@ -34,6 +34,9 @@ class Shape {
   double diameter() const { return diameter_; }
   // The largest distance from the centre of mass to a point of the shape.
   double radius() const { return radius_; }
+  // A single sphere about the centre of mass: turning the body moves none of
+  // its surface, so no contact or overlap depends on its orientation.
+  bool is_round() const { return parts_.size() == 1 && parts_[0].is_sphere() && parts_[0].center == Vec3::Zero(); }
 
  private:
   std::vector<ConvexPart> parts_;

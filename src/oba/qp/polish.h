@@ -7,10 +7,14 @@
 // away from where the objective wants it. The simulation's stages need the
 // point itself (a body at rest must stay exactly at rest), so, as OSQP does,
 // the rows whose dual exceeds their slack are taken as active, the reduced
-// KKT system [P + δI, Cᵀ; C, −δI] is factored (sparse LDLᵀ, δ = 1e-10) and
-// refined against the unregularised system, and the polished point replaces
-// the solution only if it satisfies every constraint and every dual sign to
-// the given tolerance with residuals no worse than before.
+// KKT system [P + δI, Cᵀ; C, −δI] is factored (sparse LDLᵀ, δ = 1e-7, as
+// large as that so that dependent active rows, a face's vertices on a flat
+// part, do not cancel to a zero pivot) and refined against the
+// unregularised system. A few rounds mend the guess: active rows whose dual
+// has the wrong sign are dropped, rows the point violates are added. The
+// polished point replaces the solution only if it satisfies every
+// constraint and every dual sign to the given tolerance with residuals no
+// worse than before.
 #pragma once
 
 #include "oba/qp/problem.h"
@@ -21,5 +25,15 @@ namespace oba::qp {
 // Polishes an Optimal `result` of `problem` in place; returns whether the
 // polished point was accepted. Results of any other status are left alone.
 bool polish(const Problem& problem, Result& result, double tolerance = 1e-9);
+
+// Polishes from a guess (x, y, z) instead of a solve, for a QP solved again
+// after a small change (the position update's next iteration): the active
+// set is read off the guess as above, and the point of the equality-
+// constrained QP replaces an interior-point solve if it satisfies every
+// constraint and every dual sign to `tolerance`, when it is the QP's exact
+// optimum. Returns whether it did; `result` then holds that point (status
+// Optimal, no iterations), and is left alone otherwise.
+bool polish_guess(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                  const Eigen::VectorXd& z, Result& result, double tolerance = 1e-9);
 
 }  // namespace oba::qp

@@ -19,6 +19,10 @@ struct ClosePair {
   Vec3 ny = Vec3::UnitY();
   std::vector<int> critical_a;  // vertex ids of part A (collision::kSphereSupport for a sphere)
   std::vector<int> critical_b;
+  // The multiplier of the pair's non-overlap rows in the last QP solved: how
+  // hard the targets press the two parts together, in objective units per
+  // metre. It weights the pair's curvature term (PositionQp).
+  double load = 0.0;
 
   // Adds a critical vertex unless C has it already; returns whether it was new.
   static bool add_critical(std::vector<int>& set, int vertex) {

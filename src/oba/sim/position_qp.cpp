@@ -1,5 +1,7 @@
 #include "oba/sim/position_qp.h"
 
+#include <algorithm>
+
 #include "oba/collision/critical_vertices.h"
 #include "oba/geometry/rotation.h"
 
@@ -11,6 +13,28 @@ namespace {
 // nothing else is possible.
 constexpr double kSlackLinearCost = 1e4;
 constexpr double kSlackQuadraticCost = 1e6;
+
+// The curvature terms may take at most this share of a body's own curvature
+// in the objective, so that the QP stays strictly convex however many
+// pressed pairs a body has.
+constexpr double kCurvatureShare = 0.9;
+
+// The weight w of a body's translation in the objective, w |Δx − Δx_tgt|².
+double translation_weight(const World& world, const Body& b) {
+  return world.settings.solver.objective == PositionObjective::kDiameterWeighted ? 1.0 : b.mass;
+}
+
+// The world centres of the pair's two parts if both are spheres.
+bool sphere_centres(const World& world, const ClosePair& pair, Vec3& ca, Vec3& cb) {
+  const Body& a = world.bodies[static_cast<size_t>(pair.parts.body_a)];
+  const Body& b = world.bodies[static_cast<size_t>(pair.parts.body_b)];
+  const ConvexPart& pa = world.shape_of(a).parts()[static_cast<size_t>(pair.parts.part_a)];
+  const ConvexPart& pb = world.shape_of(b).parts()[static_cast<size_t>(pair.parts.part_b)];
+  if (!pa.is_sphere() || !pb.is_sphere()) return false;
+  ca = a.x + a.q * pa.center;
+  cb = b.x + b.q * pb.center;
+  return true;
+}
 
 }  // namespace
 
@@ -39,25 +63,36 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
   // Body variables and the objective, (5) or (6), for the dynamic bodies
   // that a close pair or a joint constrains; any other body's optimum is its
   // target, which the caller puts it at exactly.
-  body_var_.assign(world.bodies.size(), -1);
-  auto mark = [&](int b) {
-    if (b >= 0 && world.bodies[static_cast<size_t>(b)].is_dynamic()) body_var_[static_cast<size_t>(b)] = 0;
+  // A round body (one sphere about its centre of mass) that no joint holds
+  // gets no Δr: no row depends on its orientation, so its optimum Δr is its
+  // target's, which the caller applies exactly. Kept as a variable, the
+  // rotation bound would spread a fast spin over several QPs for nothing.
+  layout_.body_var.assign(world.bodies.size(), -1);
+  layout_.turn_var.assign(world.bodies.size(), -1);
+  auto mark = [&](int b, bool turns) {
+    if (b < 0 || !world.bodies[static_cast<size_t>(b)].is_dynamic()) return;
+    layout_.body_var[static_cast<size_t>(b)] = 0;
+    if (turns || !world.shape_of(world.bodies[static_cast<size_t>(b)]).is_round()) layout_.turn_var[static_cast<size_t>(b)] = 0;
   };
   for (const ClosePair& pair : pairs) {
-    mark(pair.parts.body_a);
-    mark(pair.parts.body_b);
+    mark(pair.parts.body_a, false);
+    mark(pair.parts.body_b, false);
   }
   for (const Joint& j : world.joints) {
-    mark(j.body_a);
-    mark(j.body_b);
+    mark(j.body_a, true);
+    mark(j.body_b, true);
   }
   for (size_t i = 0; i < world.bodies.size(); ++i) {
     const Body& b = world.bodies[i];
-    if (body_var_[i] < 0) continue;
+    if (layout_.body_var[i] < 0) continue;
     const int v = builder_.add_variable();
     for (int k = 1; k < 3; ++k) builder_.add_variable();
-    for (int k = 0; k < 3; ++k) builder_.add_variable(-bound, bound);
-    body_var_[i] = v;
+    layout_.body_var[i] = v;
+    const bool turns = layout_.turn_var[i] >= 0;
+    if (turns) {
+      layout_.turn_var[i] = builder_.add_variable(-bound, bound);
+      for (int k = 1; k < 3; ++k) builder_.add_variable(-bound, bound);
+    }
     Vec3 dx_tgt, dr_tgt;
     target_perturbation(b.pose(), targets.pose[i], dx_tgt, dr_tgt);
     // w |Δ − Δ_tgt|² = ½ (2w) Δ² − 2w Δ_tgt·Δ + w |Δ_tgt|².
@@ -70,15 +105,16 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
       wr = b.inertia_world();
     }
     const Vec3 gx = wx * dx_tgt, gr = wr * dr_tgt;
+    const int vr = layout_.turn_var[i];
     for (int r = 0; r < 3; ++r) {
       for (int c = r; c < 3; ++c) {
         if (wx(r, c) != 0.0) builder_.add_quadratic(v + r, v + c, 2.0 * wx(r, c));
-        if (wr(r, c) != 0.0) builder_.add_quadratic(v + 3 + r, v + 3 + c, 2.0 * wr(r, c));
+        if (turns && wr(r, c) != 0.0) builder_.add_quadratic(vr + r, vr + c, 2.0 * wr(r, c));
       }
       builder_.add_linear(v + r, -2.0 * gx[r]);
-      builder_.add_linear(v + 3 + r, -2.0 * gr[r]);
+      if (turns) builder_.add_linear(vr + r, -2.0 * gr[r]);
     }
-    builder_.add_constant(dx_tgt.dot(gx) + dr_tgt.dot(gr));
+    builder_.add_constant(dx_tgt.dot(gx) + (turns ? dr_tgt.dot(gr) : 0.0));
   }
 
   // Close pairs: δx, δy, d̃ and a row per critical vertex, equations (11)-(12).
@@ -87,8 +123,15 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
   // spheres one above the other) their coefficients nx·q, ny·q are of
   // rounding size, which a free tilt of 1e17 turns into room enough to
   // leave the pair overlapping in a QP that reports optimal.
+  layout_.pair_var.clear();
+  layout_.first_row.clear();
+  layout_.rows_a.clear();
+  layout_.elastic = elastic;
   for (const ClosePair& pair : pairs) {
+    layout_.first_row.push_back(builder_.num_rows());
+    layout_.rows_a.push_back(static_cast<int>(pair.critical_a.size()));
     const int pv = builder_.add_variable(-bound, bound);
+    layout_.pair_var.push_back(pv);
     builder_.add_variable(-bound, bound);
     builder_.add_variable();
     const collision::PartPair& pp = pair.parts;
@@ -108,6 +151,7 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
   }
 
   // Joints, equation (26).
+  layout_.joint_row = builder_.num_rows();
   for (const Joint& j : world.joints) {
     const Body& a = world.bodies[static_cast<size_t>(j.body_a)];
     const Vec3 qa = a.x + a.q * j.anchor_a;
@@ -117,8 +161,10 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
       b = &world.bodies[static_cast<size_t>(j.body_b)];
       qb = b->x + b->q * j.anchor_b;
     }
-    const int va = body_var_[static_cast<size_t>(j.body_a)];
-    const int vb = j.body_b >= 0 ? body_var_[static_cast<size_t>(j.body_b)] : -1;
+    const int va = layout_.body_var[static_cast<size_t>(j.body_a)];
+    const int vb = j.body_b >= 0 ? layout_.body_var[static_cast<size_t>(j.body_b)] : -1;
+    const int ra = layout_.turn_var[static_cast<size_t>(j.body_a)];
+    const int rb = j.body_b >= 0 ? layout_.turn_var[static_cast<size_t>(j.body_b)] : -1;
     const Mat3 wa = cross_matrix(qa - a.x);
     const Mat3 wb = b != nullptr ? cross_matrix(qb - b->x) : Mat3::Zero();
     for (int k = 0; k < 3; ++k) {
@@ -126,15 +172,101 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
       const int row = builder_.add_row(rhs, rhs);
       if (va >= 0) {
         builder_.add_coefficient(row, va + k, 1.0);
-        for (int c = 0; c < 3; ++c) builder_.add_coefficient(row, va + 3 + c, -wa(k, c));
+        for (int c = 0; c < 3; ++c) builder_.add_coefficient(row, ra + c, -wa(k, c));
       }
       if (vb >= 0) {
         builder_.add_coefficient(row, vb + k, -1.0);
-        for (int c = 0; c < 3; ++c) builder_.add_coefficient(row, vb + 3 + c, wb(k, c));
+        for (int c = 0; c < 3; ++c) builder_.add_coefficient(row, rb + c, wb(k, c));
       }
     }
   }
+  add_curvature(world, pairs);
   builder_.build(out);
+}
+
+void PositionQp::read_loads(const Eigen::VectorXd& y, std::span<ClosePair> pairs) const {
+  if (y.size() != builder_.num_rows()) return;
+  for (size_t k = 0; k < pairs.size() && k < layout_.first_row.size(); ++k) {
+    ClosePair& pair = pairs[k];
+    const int rows = static_cast<int>(pair.critical_a.size() + pair.critical_b.size());
+    pair.load = rows > 0 ? y.segment(layout_.first_row[k], rows).cwiseAbs().maxCoeff() : 0.0;
+  }
+}
+
+bool PositionQp::carry_duals(const Layout& earlier, const Eigen::VectorXd& y_earlier,
+                             const Eigen::VectorXd& z_earlier, Eigen::VectorXd& y, Eigen::VectorXd& z) const {
+  if (earlier.elastic || layout_.elastic || earlier.pair_var.size() > layout_.pair_var.size()) return false;
+  y = Eigen::VectorXd::Zero(builder_.num_rows());
+  z = Eigen::VectorXd::Zero(builder_.num_variables());
+  auto carry = [&](int from, int to, int count, const Eigen::VectorXd& src, Eigen::VectorXd& dst) {
+    if (from >= 0 && to >= 0) dst.segment(to, count) = src.segment(from, count);
+  };
+  for (size_t b = 0; b < layout_.body_var.size() && b < earlier.body_var.size(); ++b) {
+    carry(earlier.body_var[b], layout_.body_var[b], 3, z_earlier, z);
+    carry(earlier.turn_var[b], layout_.turn_var[b], 3, z_earlier, z);
+  }
+  for (size_t k = 0; k < earlier.pair_var.size(); ++k) {
+    carry(earlier.pair_var[k], layout_.pair_var[k], 3, z_earlier, z);
+    const int rows_a = earlier.rows_a[k];
+    const int end = k + 1 < earlier.first_row.size() ? earlier.first_row[k + 1] : earlier.joint_row;
+    const int rows_b = end - earlier.first_row[k] - rows_a;
+    carry(earlier.first_row[k], layout_.first_row[k], rows_a, y_earlier, y);
+    carry(earlier.first_row[k] + rows_a, layout_.first_row[k] + layout_.rows_a[k], rows_b, y_earlier, y);
+  }
+  const int joint_rows = static_cast<int>(y_earlier.size()) - earlier.joint_row;
+  carry(earlier.joint_row, layout_.joint_row, joint_rows, y_earlier, y);
+  return true;
+}
+
+// Two spheres must keep their centres r_a + r_b apart. The rows (11)-(12)
+// hold that on the plane through the contact, which is right to first order
+// and conservative, but the true constraint bends away from that plane:
+// the exact distance |c_b − c_a| grows as the centres slide past each other.
+// Without the bend in the model, the QP slides the spheres along the plane,
+// the next iteration finds them apart and brings them back, and the iterates
+// creep towards the optimum by a factor of about 1 − ρ/D per QP, where ρ
+// is how far the targets press into the contact: close to one for a sphere
+// deep in a pile (the Hourglass's slow frames, docs/position-update.md). The
+// remedy is Newton's (the Hessian of the Lagrangian in sequential quadratic
+// programming): add −λ ∇²|c_b − c_a| = −(λ/D)(I − n nᵀ) on the centres'
+// relative motion, with λ the pair's load from the last QP and D the centres'
+// distance. The term lowers the objective's curvature, so it is scaled down
+// per pair to keep every body's translation block positive definite.
+void PositionQp::add_curvature(const World& world, std::span<const ClosePair> pairs) {
+  press_.assign(world.bodies.size(), 0.0);
+  Vec3 ca, cb;
+  for (const ClosePair& pair : pairs) {
+    if (pair.load <= 0.0 || !sphere_centres(world, pair, ca, cb)) continue;
+    const double bend = pair.load / (cb - ca).norm();
+    press_[static_cast<size_t>(pair.parts.body_a)] += bend;
+    press_[static_cast<size_t>(pair.parts.body_b)] += bend;
+  }
+  // [P −P; −P P] ⪯ 2 (P ⊕ P): a body whose pairs' bends sum to at most
+  // kCurvatureShare of its weight w keeps (1 − kCurvatureShare) 2w of its
+  // curvature 2w.
+  auto share = [&](int body) {
+    const Body& b = world.bodies[static_cast<size_t>(body)];
+    const double press = press_[static_cast<size_t>(body)];
+    if (layout_.body_var[static_cast<size_t>(body)] < 0 || press <= 0.0) return 1.0;
+    return std::min(1.0, kCurvatureShare * translation_weight(world, b) / press);
+  };
+  for (const ClosePair& pair : pairs) {
+    if (pair.load <= 0.0 || !sphere_centres(world, pair, ca, cb)) continue;
+    const double distance = (cb - ca).norm();
+    const Vec3 n = (cb - ca) / distance;
+    const double bend = std::min(share(pair.parts.body_a), share(pair.parts.body_b)) * pair.load / distance;
+    const Mat3 term = bend * (Mat3::Identity() - n * n.transpose());
+    const int va = layout_.body_var[static_cast<size_t>(pair.parts.body_a)];
+    const int vb = layout_.body_var[static_cast<size_t>(pair.parts.body_b)];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = r; c < 3; ++c) {
+        if (va >= 0) builder_.add_quadratic(va + r, va + c, -term(r, c));
+        if (vb >= 0) builder_.add_quadratic(vb + r, vb + c, -term(r, c));
+      }
+      if (va < 0 || vb < 0) continue;
+      for (int c = 0; c < 3; ++c) builder_.add_quadratic(va + r, vb + c, term(r, c));
+    }
+  }
 }
 
 void PositionQp::add_vertex_row(const World& world, const ClosePair& pair, int pair_var, const Vec3& origin,
@@ -143,13 +275,14 @@ void PositionQp::add_vertex_row(const World& world, const ClosePair& pair, int p
   const Vec3 qt = q - origin;
   const double rhs = -plane.n.dot(qt);
   const int row = side_a ? builder_.add_row(-qp::kInfinity, rhs) : builder_.add_row(rhs, qp::kInfinity);
-  const int v = body_var_[static_cast<size_t>(body)];
+  const int v = layout_.body_var[static_cast<size_t>(body)];
   if (v >= 0) {
+    for (int k = 0; k < 3; ++k) builder_.add_coefficient(row, v + k, plane.n[k]);
+  }
+  const int vr = layout_.turn_var[static_cast<size_t>(body)];
+  if (vr >= 0) {
     const Vec3 lever = plane.n.cross(q - world.bodies[static_cast<size_t>(body)].x);
-    for (int k = 0; k < 3; ++k) {
-      builder_.add_coefficient(row, v + k, plane.n[k]);
-      builder_.add_coefficient(row, v + 3 + k, -lever[k]);
-    }
+    for (int k = 0; k < 3; ++k) builder_.add_coefficient(row, vr + k, -lever[k]);
   }
   builder_.add_coefficient(row, pair_var, pair.nx.dot(qt));
   builder_.add_coefficient(row, pair_var + 1, pair.ny.dot(qt));

@@ -46,18 +46,44 @@ class PositionQp {
   void build(const World& world, const PositionTargets& targets, std::span<const ClosePair> pairs,
              bool elastic, qp::Problem& out);
 
-  // Variable index of Δx of body b (Δr follows at +3), or -1 if it has none:
-  // static, animated, or constrained by nothing.
-  int body_variable(int body) const { return body_var_[static_cast<size_t>(body)]; }
+  // Variable index of Δx of body b, or -1 if it has none: static, animated,
+  // or constrained by nothing.
+  int body_variable(int body) const { return layout_.body_var[static_cast<size_t>(body)]; }
+  // Variable index of Δr of body b, or -1 if it has none: also a round body
+  // (Shape::is_round) that no joint holds, whose optimum Δr is its target's.
+  int turn_variable(int body) const { return layout_.turn_var[static_cast<size_t>(body)]; }
 
   int num_vertex_rows() const { return vertex_rows_; }
+
+  // Sets each pair's load from the row duals `y` of the QP last built.
+  void read_loads(const Eigen::VectorXd& y, std::span<ClosePair> pairs) const;
+
+  // Where a QP keeps each body's, pair's and joint's variables and rows.
+  struct Layout {
+    std::vector<int> body_var, turn_var;        // per body, as body_variable, turn_variable
+    std::vector<int> pair_var, first_row, rows_a;  // per pair: δx, its first row, A's rows
+    int joint_row = 0;                          // the first joint row
+    bool elastic = false;
+  };
+  const Layout& layout() const { return layout_; }
+
+  // Moves duals (y, z) of a QP built earlier in the frame, with layout
+  // `earlier`, to where the same rows and variables are in the QP last
+  // built; what is new since gets 0. Within a frame S and C only grow, so
+  // the earlier pairs and critical vertices are each a prefix of today's.
+  // Returns false (and leaves y, z alone) when either QP is elastic.
+  bool carry_duals(const Layout& earlier, const Eigen::VectorXd& y_earlier, const Eigen::VectorXd& z_earlier,
+                   Eigen::VectorXd& y, Eigen::VectorXd& z) const;
 
  private:
   void add_vertex_row(const World& world, const ClosePair& pair, int pair_var, const Vec3& origin, int body,
                       const Vec3& q, bool side_a, int slack);
+  // The bend of each pressed pair of spheres, added to the objective.
+  void add_curvature(const World& world, std::span<const ClosePair> pairs);
 
   qp::ProblemBuilder builder_;
-  std::vector<int> body_var_;
+  Layout layout_;
+  std::vector<double> press_;  // per body, Σ load/D of its curved pairs
   int vertex_rows_ = 0;
 };
 

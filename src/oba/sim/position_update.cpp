@@ -7,6 +7,7 @@
 
 #include "oba/collision/critical_vertices.h"
 #include "oba/geometry/rotation.h"
+#include "oba/qp/polish.h"
 #include "oba/sim/stage_qp.h"
 
 namespace oba {
@@ -29,7 +30,8 @@ BodyReach reach_of(const World& world, const Body& b, const Pose& target) {
   if (!b.is_dynamic() || !world.settings.solver.look_ahead) return {};
   Vec3 dx, dr;
   target_perturbation(b.pose(), target, dx, dr);
-  return {dx, dr.norm() * world.shape_of(b).radius()};
+  const Shape& shape = world.shape_of(b);
+  return {dx, shape.is_round() ? 0.0 : dr.norm() * shape.radius()};
 }
 
 // How much closer the bodies of a pair may come on their way to the targets:
@@ -130,7 +132,8 @@ void PositionUpdate::apply_step(World& world, const PositionTargets& targets, co
       continue;
     }
     b.x += x.segment<3>(v);
-    b.q = (quat_from_rotation_vector(x.segment<3>(v + 3)) * b.q).normalized();
+    const int vr = qp_builder_.turn_variable(static_cast<int>(i));
+    b.q = vr < 0 ? targets.pose[i].orientation : (quat_from_rotation_vector(x.segment<3>(vr)) * b.q).normalized();
   }
 }
 
@@ -159,6 +162,9 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
   std::vector<Pose> best = current_poses();
   double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
   double excess = 0.0;
+  qp::Result last_result;  // the last successful QP and its layout, for polish_guess
+  PositionQp::Layout last_layout;
+  Eigen::VectorXd guess_y, guess_z;
   for (int iteration = 0;; ++iteration) {
     for (size_t i = 0; i < world.bodies.size(); ++i) reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
     const int added = detect(world, reach, excess);
@@ -186,10 +192,32 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       converged = true;
       break;
     }
-    const qp::Result result = solve_polished(*solver_, problem_, kStalledGap);
+    // The last QP's duals, carried to this QP's rows (new pairs and critical
+    // vertices get none) and read at x = 0, where this QP starts, usually
+    // name its active set, or come within a few rows of it: polish_guess
+    // then replaces the interior-point solve by a few factorisations. The
+    // tail of a pressed pile, where each QP moves the bodies a little less,
+    // is made of such QPs (docs/position-update.md).
+    qp::Result result;
+    const bool guessed = s.active_set_guess && last_feasible && last_result.x.size() > 0 &&
+                         qp_builder_.carry_duals(last_layout, last_result.y, last_result.z, guess_y, guess_z) &&
+                         qp::polish_guess(problem_, Eigen::VectorXd::Zero(problem_.num_variables()), guess_y,
+                                          guess_z, result);
+    if (!guessed) {
+      result = solve_polished(*solver_, problem_, kStalledGap);
+      // The interior-point method can stall on a degenerate QP, as on the
+      // response stages' (stage_qp.h): the reference backend gets a try
+      // before the loop takes the QP for infeasible.
+      if (stage_failed(result) && result.status != qp::Status::PrimalInfeasible) {
+        result = solve_polished(fallback_solver(fallback_), problem_, kStalledGap);
+      }
+    }
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, static_cast<int>(pairs_.size()), result);
     if (!stage_failed(result)) {
+      qp_builder_.read_loads(result.y, pairs_);
+      last_result = result;
+      last_layout = qp_builder_.layout();
       history.push_back(current_poses());
       apply_step(world, targets, result.x);
       objective_before_step = objective_now;

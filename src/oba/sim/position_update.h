@@ -105,6 +105,7 @@ class PositionUpdate {
   void apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x);
 
   std::unique_ptr<qp::Solver> solver_;
+  std::unique_ptr<qp::Solver> fallback_;  // stage_qp.h's fallback_solver, made on first need
   collision::CollisionDetector detector_;
   collision::CriticalVertices critical_scratch_;
   collision::ContactScratch contact_scratch_;

@@ -26,6 +26,11 @@ struct SolverSettings {
   // Table 1, and a body fast enough to pass a thin wall within one frame
   // does (section 3.5).
   bool look_ahead = true;
+  // Whether a position QP after the first of a frame is solved from the
+  // last QP's active set (qp::polish_guess), with the interior-point solver
+  // only where that fails (docs/position-update.md). Off, every QP goes to
+  // the solver; the positions agree to the QP tolerances.
+  bool active_set_guess = true;
   // Per-iteration bound on each coordinate of Δr (section 3.1.6), radians.
   double rotation_bound = 0.1;
   // Overlap allowed after the position update, relative to the smaller diameter.
