@@ -10,11 +10,20 @@
 namespace oba::qp {
 namespace {
 
-constexpr double kRegularisation = 1e-7;
-constexpr int kRefinementSteps = 8;
-// Rounds of mending the active set (dropping rows that pull, adding rows
-// the point violates) before the polish gives up.
-constexpr int kRounds = 6;
+// How hard a polish works: the regularisation δ of its KKT system and the
+// rounds it may spend mending the active set.
+struct Effort {
+  double regularisation;
+  int rounds;
+  int refinement_steps;  // against the unregularised system
+};
+// After an interior-point solve the active set is read off a near-optimal
+// point and is right or refused at once.
+constexpr Effort kAfterSolve{1e-10, 1, 4};
+// A guess (polish_guess) needs more: dependent active rows (a face's
+// vertices on a flat part, on plane variables of zero curvature) cancel to
+// an exact zero pivot at δ = 1e-10, and the guess may miss a few rows.
+constexpr Effort kFromGuess{1e-7, 6, 8};
 
 // An active constraint: a row of A (index < m) or a variable bound (m + j),
 // held at `value`.
@@ -29,7 +38,8 @@ struct Active {
 // active constraint, its dual (sign convention of solver.h). Returns false
 // if the factorisation fails or the point is not finite.
 bool solve_on_active_set(const Problem& p, const SparseMatrix& at, const std::vector<Active>& active,
-                         Eigen::VectorXd& x, Eigen::VectorXd& duals) {
+                         const Effort& effort, Eigen::VectorXd& x, Eigen::VectorXd& duals) {
+  const double regularisation = effort.regularisation;
   const int n = p.num_variables(), m = p.num_constraints();
   const int k = static_cast<int>(active.size());
 
@@ -38,7 +48,7 @@ bool solve_on_active_set(const Problem& p, const SparseMatrix& at, const std::ve
   entries.reserve(static_cast<size_t>(p.P.nonZeros() + n + k + p.A.nonZeros()));
   for (int c = 0; c < n; ++c) {
     for (SparseMatrix::InnerIterator it(p.P, c); it; ++it) entries.emplace_back(it.row(), c, it.value());
-    entries.emplace_back(c, c, kRegularisation);
+    entries.emplace_back(c, c, regularisation);
   }
   for (int r = 0; r < k; ++r) {
     const int col = n + r;
@@ -48,7 +58,7 @@ bool solve_on_active_set(const Problem& p, const SparseMatrix& at, const std::ve
     } else {
       entries.emplace_back(a.index - m, col, 1.0);
     }
-    entries.emplace_back(col, col, -kRegularisation);
+    entries.emplace_back(col, col, -regularisation);
   }
   SparseMatrix kkt(n + k, n + k);
   kkt.setFromTriplets(entries.begin(), entries.end());
@@ -79,7 +89,7 @@ bool solve_on_active_set(const Problem& p, const SparseMatrix& at, const std::ve
     return out;
   };
   Eigen::VectorXd sol = ldlt.solve(rhs);
-  for (int step = 0; step < kRefinementSteps; ++step) sol += ldlt.solve(rhs - apply(sol));
+  for (int step = 0; step < effort.refinement_steps; ++step) sol += ldlt.solve(rhs - apply(sol));
   if (!sol.allFinite()) return false;
   x = sol.head(n);
   // The multipliers w of Px + q + Cᵀw = 0 are minus the duals of Px + q − Aᵀy − z = 0.
@@ -87,9 +97,7 @@ bool solve_on_active_set(const Problem& p, const SparseMatrix& at, const std::ve
   return true;
 }
 
-}  // namespace
-
-bool polish(const Problem& p, Result& result, double tolerance) {
+bool polish_with(const Problem& p, Result& result, double tolerance, const Effort& effort) {
   if (result.status != Status::Optimal || result.x.size() != p.num_variables()) return false;
   const int n = p.num_variables(), m = p.num_constraints();
   const Eigen::VectorXd ax = p.A * result.x;
@@ -120,8 +128,8 @@ bool polish(const Problem& p, Result& result, double tolerance) {
   std::vector<char> in_set(static_cast<size_t>(n + m), 0);
   for (const Active& a : active) in_set[static_cast<size_t>(a.index)] = 1;
   bool settled = false;
-  for (int round = 0; round < kRounds && !settled; ++round) {
-    if (!solve_on_active_set(p, at, active, x, duals)) return false;
+  for (int round = 0; round < effort.rounds && !settled; ++round) {
+    if (!solve_on_active_set(p, at, active, effort, x, duals)) return false;
     std::vector<Active> kept;
     kept.reserve(active.size());
     for (size_t r = 0; r < active.size(); ++r) {
@@ -136,6 +144,11 @@ bool polish(const Problem& p, Result& result, double tolerance) {
     if (kept.size() != active.size()) {
       active = std::move(kept);
       continue;
+    }
+    // The last round leaves violated rows to the residual check below.
+    if (round + 1 == effort.rounds) {
+      settled = true;
+      break;
     }
     const Eigen::VectorXd ax_now = p.A * x;
     const int before = static_cast<int>(active.size());
@@ -175,6 +188,12 @@ bool polish(const Problem& p, Result& result, double tolerance) {
   return true;
 }
 
+}  // namespace
+
+bool polish(const Problem& problem, Result& result, double tolerance) {
+  return polish_with(problem, result, tolerance, kAfterSolve);
+}
+
 bool polish_guess(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                   const Eigen::VectorXd& z, Result& result, double tolerance) {
   if (x.size() != problem.num_variables() || z.size() != problem.num_variables() ||
@@ -188,7 +207,7 @@ bool polish_guess(const Problem& problem, const Eigen::VectorXd& x, const Eigen:
   guess.y = y;
   guess.z = z;
   // Zero residuals "before": the polished point must meet `tolerance` itself.
-  if (!polish(problem, guess, tolerance)) return false;
+  if (!polish_with(problem, guess, tolerance, kFromGuess)) return false;
   guess.iterations = 0;
   guess.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result = std::move(guess);

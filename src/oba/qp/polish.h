@@ -7,14 +7,10 @@
 // away from where the objective wants it. The simulation's stages need the
 // point itself (a body at rest must stay exactly at rest), so, as OSQP does,
 // the rows whose dual exceeds their slack are taken as active, the reduced
-// KKT system [P + δI, Cᵀ; C, −δI] is factored (sparse LDLᵀ, δ = 1e-7, as
-// large as that so that dependent active rows, a face's vertices on a flat
-// part, do not cancel to a zero pivot) and refined against the
-// unregularised system. A few rounds mend the guess: active rows whose dual
-// has the wrong sign are dropped, rows the point violates are added. The
-// polished point replaces the solution only if it satisfies every
-// constraint and every dual sign to the given tolerance with residuals no
-// worse than before.
+// KKT system [P + δI, Cᵀ; C, −δI] is factored (sparse LDLᵀ, δ = 1e-10) and
+// refined against the unregularised system, and the polished point replaces
+// the solution only if it satisfies every constraint and every dual sign to
+// the given tolerance with residuals no worse than before.
 #pragma once
 
 #include "oba/qp/problem.h"
@@ -28,11 +24,16 @@ bool polish(const Problem& problem, Result& result, double tolerance = 1e-9);
 
 // Polishes from a guess (x, y, z) instead of a solve, for a QP solved again
 // after a small change (the position update's next iteration): the active
-// set is read off the guess as above, and the point of the equality-
-// constrained QP replaces an interior-point solve if it satisfies every
-// constraint and every dual sign to `tolerance`, when it is the QP's exact
-// optimum. Returns whether it did; `result` then holds that point (status
-// Optimal, no iterations), and is left alone otherwise.
+// set is read off the guess as above, then mended for a few rounds, as an
+// active-set method would: rows whose dual has the wrong sign are dropped
+// (dependent rows, a face's vertices on a flat part, get their force
+// spread the least-squares way, which can pull on some of them), rows the
+// point violates are added. δ is 1e-7 here: at 1e-10 such dependent rows,
+// on plane variables of zero curvature, cancel to an exact zero pivot. The
+// point replaces an interior-point solve if it satisfies every constraint
+// and every dual sign to `tolerance`, when it is the QP's exact optimum.
+// Returns whether it did; `result` then holds that point (status Optimal,
+// no iterations), and is left alone otherwise.
 bool polish_guess(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                   const Eigen::VectorXd& z, Result& result, double tolerance = 1e-9);
 
