@@ -8,10 +8,13 @@ if (!exists("in")) in = 'out/efficiency/qps.csv'
 if (!exists("out")) out = 'docs/images/figure9.svg'
 set datafile separator ','
 # Position QPs with at least one close pair; everything else is skipped.
-# The fit uses the QPs solved to optimality: one stopped by the solver's
-# iteration limit measures the limit, not the problem (they are drawn apart).
+# The fit uses the QPs the interior-point method solved to optimality: one
+# stopped by the solver's iteration limit measures the limit, not the
+# problem, and one solved from the last QP's active set (0 iterations,
+# qp::polish_guess) a few factorisations; both are drawn apart.
 pos(c) = strcol(2) eq 'position' && column(5) > 0
-ok(c) = pos(0) && strcol(8) eq 'optimal'
+ok(c) = pos(0) && strcol(8) eq 'optimal' && column(6) > 0
+guessed(c) = pos(0) && strcol(8) eq 'optimal' && column(6) == 0
 lx(c) = ok(0) ? log(column(5)) : NaN
 ly(c) = ok(0) ? log(column(7)) : NaN
 f(x) = la + b * x
@@ -28,6 +31,7 @@ set key top left
 set grid
 set title sprintf('Position update, one QP vs close pairs: t = %.2g n^{%.2f}', exp(la), b)
 plot in using (ok(0) ? column(5) : NaN):7 skip 1 with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'position QP, optimal', \
-     in using ((pos(0) && !ok(0)) ? column(5) : NaN):7 skip 1 with points pt 6 ps 0.6 lc rgb '#999999' title 'position QP, stopped (iteration limit)', \
+     in using (guessed(0) ? column(5) : NaN):7 skip 1 with points pt 5 ps 0.4 lc rgb '#2ca02c' title 'position QP, from the last active set', \
+     in using ((pos(0) && !ok(0) && !guessed(0)) ? column(5) : NaN):7 skip 1 with points pt 6 ps 0.6 lc rgb '#999999' title 'position QP, stopped (iteration limit)', \
      exp(la) * x**b with lines lw 2 lc rgb '#d62728' title sprintf('fit, exponent %.2f', b)
 print sprintf('exponent %.3f, a = %.3g', b, exp(la))

@@ -10,10 +10,6 @@
 namespace oba {
 namespace {
 
-// Contacts receding slower than this (m/s) are static: the momentum QP
-// leaves them at v⁺ = 0 to its tolerance, orders of magnitude below.
-constexpr double kStaticVelocity = 1e-6;
-
 // A cone row is tight when side·(a(q) − â(q)) is at most this, relative to
 // |a(q)| + |â(q)| + |g|.
 constexpr double kTightTolerance = 1e-7;
@@ -181,7 +177,7 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     // boundary to recover; the cold start is the reference.
     if (stage_failed(result) && it > 0) solve_with(*solver_);
     // Rather than leave the bodies in free fall, the reference backend.
-    if (stage_failed(result)) solve_with(fallback_solver(fallback_));
+    if (stage_failed(result) && fallback_worthwhile(problem_)) solve_with(fallback_solver(fallback_));
     if (stage_failed(result)) {
       ++stats.warnings;
       break;

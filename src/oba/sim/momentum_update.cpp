@@ -28,9 +28,10 @@ double kinetic_energy_of(const World& w, const std::vector<int>& bodies) {
 
 MomentumUpdate::MomentumUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
 
-void MomentumUpdate::build(const World& world, std::span<const collision::Contact> contacts,
+bool MomentumUpdate::build(const World& world, std::span<const collision::Contact> contacts,
                            std::span<const Joint> joints, Bounce bounce) {
   builder_.clear();
+  bool bounced = false;
   const std::vector<int>& bodies = bodies_.bodies();
   for (int k = 0; k < bodies_.num_variables(); ++k) builder_.add_variable();
 
@@ -105,6 +106,7 @@ void MomentumUpdate::build(const World& world, std::span<const collision::Contac
     const double vm = v_minus_[i];
     const bool bounces = bounce == Bounce::kRestitution && vm < -world.settings.solver.restitution_threshold;
     const double eps = bounces ? combined_restitution(ma, mb) : 0.0;
+    bounced = bounced || eps > 0.0;
 
     const int jv = builder_.add_variable();
     builder_.add_variable();
@@ -166,6 +168,7 @@ void MomentumUpdate::build(const World& world, std::span<const collision::Contac
     }
   }
   builder_.build(problem_);
+  return bounced;
 }
 
 MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collision::Contact> contacts,
@@ -181,6 +184,14 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
   bodies_.collect(world, contacts, joints);
   if (bodies_.bodies().empty()) return stats;
   stats.kinetic_before = kinetic_energy_of(world, bodies_.bodies());
+  // Below this, a gain of kinetic energy is the QP's rounding on bodies at
+  // rest: in a settled pile of 100 cubes the friction solve ends at 1e-14 J
+  // where the optimum is 0, and a relative test alone sent every such frame
+  // on to the frictionless solve. What this lets through, the frame's
+  // energy guard takes back (Simulation::limit_group_energy).
+  double mass = 0.0;
+  for (int b : bodies_.bodies()) mass += world.bodies[static_cast<size_t>(b)].mass;
+  const double rounding = 0.5 * mass * kStaticVelocity * kStaticVelocity;
 
   qp::Result result;
   const auto solve_with = [&](qp::Solver& solver) {
@@ -188,15 +199,18 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
     ++stats.qps;
     if (log_ != nullptr) log_->add(QpStage::kMomentum, problem_, static_cast<int>(contacts.size()), result);
   };
+  bool bounced = true;
   for (Bounce bounce : {Bounce::kRestitution, Bounce::kPlastic, Bounce::kFrictionless, Bounce::kSoft}) {
-    build(world, contacts, joints, bounce);
+    // Without a bounce the plastic QP is the one just solved.
+    if (bounce == Bounce::kPlastic && !bounced) continue;
+    bounced = build(world, contacts, joints, bounce);
     solve_with(*solver_);
     // The reference backend before a weaker bounce law (stage_qp.h).
-    if (stage_failed(result)) solve_with(fallback_solver(fallback_));
+    if (stage_failed(result) && fallback_worthwhile(problem_)) solve_with(fallback_solver(fallback_));
     if (!stage_failed(result)) {
       const double after = 0.5 * result.x.dot(problem_.P.selfadjointView<Eigen::Upper>() * result.x);
       if (bounce == Bounce::kFrictionless || bounce == Bounce::kSoft ||
-          after <= stats.kinetic_before * (1.0 + 1e-12) + 1e-300) {
+          after <= stats.kinetic_before * (1.0 + 1e-12) + rounding) {
         break;
       }
       ++stats.energy_limited;

@@ -20,8 +20,10 @@
 // The contact step must never create energy, yet simultaneous impulses at
 // several contacts of one spinning body can: bounces (ε > 0) by demanding
 // more than the body has, and friction by pushing at contacts that were
-// receding. When the kinetic energy would rise, the impact is solved again
-// plastic (ε = 0), and if it still rises, plastic and frictionless: that QP
+// receding. When the kinetic energy would rise (by more than that of the
+// bodies moving at kStaticVelocity: the rounding of a pile at rest), the
+// impact is solved again plastic (ε = 0; skipped when nothing bounced), and
+// if it still rises, plastic and frictionless: that QP
 // projects the velocities onto the cone of non-approaching ones, which never
 // lengthens them when the other bodies are static (docs/contact-response.md).
 // When the bounce rule cannot be met (a body jammed between two surfaces
@@ -75,7 +77,8 @@ class MomentumUpdate {
 
  private:
   enum class Bounce { kRestitution, kPlastic, kFrictionless, kSoft };
-  void build(const World& world, std::span<const collision::Contact> contacts, std::span<const Joint> joints,
+  // Builds the QP of `bounce`; returns whether some contact bounces (ε > 0).
+  bool build(const World& world, std::span<const collision::Contact> contacts, std::span<const Joint> joints,
              Bounce bounce);
 
   std::unique_ptr<qp::Solver> solver_;

@@ -208,7 +208,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       // The interior-point method can stall on a degenerate QP, as on the
       // response stages' (stage_qp.h): the reference backend gets a try
       // before the loop takes the QP for infeasible.
-      if (stage_failed(result) && result.status != qp::Status::PrimalInfeasible) {
+      if (stage_failed(result) && result.status != qp::Status::PrimalInfeasible && fallback_worthwhile(problem_)) {
         result = solve_polished(fallback_solver(fallback_), problem_, kStalledGap);
       }
     }

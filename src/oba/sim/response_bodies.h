@@ -12,6 +12,13 @@
 
 namespace oba {
 
+// Contacts receding slower than this (m/s) are at rest: the momentum QP
+// leaves resting contacts at v⁺ = 0 to its tolerance, orders of magnitude
+// below. The acceleration update gives such contacts their forces, and the
+// momentum update ignores changes of kinetic energy below that of its bodies
+// moving this fast.
+inline constexpr double kStaticVelocity = 1e-6;
+
 // The velocity of a contact point on B relative to A, v(q) of equation (17)
 // before its projection on n (a side of -1 is the world, at rest).
 Vec3 relative_contact_velocity(const World& world, const collision::Contact& c);

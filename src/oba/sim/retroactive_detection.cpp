@@ -133,9 +133,17 @@ void RetroactiveDetection::schedule(const World& world, int pair_index, double t
   const Event base{0.0, pair_index, version_[static_cast<size_t>(a)], version_[static_cast<size_t>(b)], false};
 
   const Vec3 da = (bb.is_dynamic() ? bb.a : Vec3::Zero()) - (ba.is_dynamic() ? ba.a : Vec3::Zero());
+  const double v_min = world.settings.solver.hybrid_min_velocity;
   double t = t0;
   double threshold = 0.0;
   for (int step = 0; step < kStepsPerSearch; ++step) {
+    // No contact point of the pair can approach faster than this along any
+    // normal before the frame ends, so a collision it could still have is
+    // slower than v_min and would be left to OBA: the search can stop. This
+    // spares the searches of resting and wedged pairs (the Hybrid's cubes
+    // between its thin walls).
+    const Vec3 dv_now = velocity_at(bb, b, t) - velocity_at(ba, a, t);
+    if (dv_now.norm() + da.norm() * (frame_end_ - t) + rotation_speed < v_min) return;
     if (queries_ >= kQueryBudget) {
       out_of_budget_ = true;
       return;
@@ -153,9 +161,8 @@ void RetroactiveDetection::schedule(const World& world, int pair_index, double t
       std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
       return;
     }
-    const Vec3 dv = velocity_at(bb, b, t) - velocity_at(ba, a, t);
     const double approach =
-        std::max(0.0, -plane.n.dot(dv)) + std::max(0.0, -plane.n.dot(da)) * (frame_end_ - t) + rotation_speed;
+        std::max(0.0, -plane.n.dot(dv_now)) + std::max(0.0, -plane.n.dot(da)) * (frame_end_ - t) + rotation_speed;
     if (approach <= 0.0) return;
     t += (plane.distance - 0.5 * threshold) / approach;
     if (t >= frame_end_) return;

@@ -32,16 +32,27 @@ inline qp::Settings stage_qp_settings() {
   return s;
 }
 
+// The response stages' `stalled_gap`. Their large QPs can stall just short
+// of the default accuracy: three of the 200-cube pile of the efficiency
+// experiment (momentum QPs of 5,000-6,000 variables, an acceleration QP of
+// 4,000) ran to the cap at relative gaps of 1.9e-9 to 3.2e-9 with
+// residuals of 1e-12, and went on to Clp, which took minutes and failed.
+// A gap of 1e-8 leaves the kinetic energy within 1e-8 of its minimum,
+// which the momentum update's energy test and the frame's energy guard
+// check anyway.
+inline constexpr double kResponseStalledGap = 1e-8;
+
 // Solves and polishes (qp/polish.h): the active rows solved exactly, so that
 // resting contacts hold bodies exactly where they are.
 //
 // `stalled_gap` is the relative duality gap a stalled solve may keep when
 // polishing fails (its residuals must still meet the QP layer's default
-// accuracy): the default accuracy's own for the response stages, looser for
+// accuracy): kResponseStalledGap for the response stages, looser for
 // the position update, whose loop solves again from wherever the QP leaves
 // it and needs feasibility, not the last digits of optimality (a pile's
 // position QP can stall at a gap of 1.4e-8 with exact feasibility).
-inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem, double stalled_gap = 0.0) {
+inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem,
+                                 double stalled_gap = kResponseStalledGap) {
   qp::Result result = solver.solve(problem);
   if (result.status == qp::Status::IterationLimit) {
     // Stalled near the optimum: take it if polishing confirms it, or if it
@@ -65,6 +76,16 @@ inline bool stage_failed(const qp::Result& r) { return r.status != qp::Status::O
 // not solve: it can stall on a degenerate cone QP (seen at duality gaps of
 // 1e-4 to 0.1 after its 100 iterations, on QPs of a few hundred variables,
 // in 3 of the 50 long random piles). Made on first need.
+// Clp's barrier is slow and unreliable on large QPs. On the response QPs of
+// 2,700-6,000 variables that reached it (the 200-cube shaft, the Robot) it
+// took 90-390 s a QP despite its time limit, the Robot's run spent over 50
+// minutes in it at one frame, and it failed them or aborted the process
+// (docs/qp.md). A larger QP that the interior-point method
+// fails is therefore left failed: the stage counts a warning and falls back
+// on its weaker rule.
+inline constexpr int kFallbackMaxVariables = 2000;
+inline bool fallback_worthwhile(const qp::Problem& p) { return p.num_variables() <= kFallbackMaxVariables; }
+
 inline qp::Solver& fallback_solver(std::unique_ptr<qp::Solver>& fallback) {
   if (fallback == nullptr) fallback = qp::make_solver(qp::Backend::Clp, stage_qp_settings());
   return *fallback;
