@@ -6,13 +6,19 @@
 //
 // Each benchmark re-solves the same problem; the oba solver object is kept, as
 // the simulation keeps it, so its symbolic analysis is re-used after the first
-// iteration. Counters: m (rows), iterations per solve.
+// iteration. Counters: m (rows), iterations per solve. Last, the cost of
+// running a backend in a child process (qp/isolated_solver.h), as the
+// stages' Clp fallback does.
 #include "oba/qp/clp_solver.h"
 #include "oba/qp/interior_point_solver.h"
+#include "oba/qp/isolated_solver.h"
 
 #include "synthetic_position_update.h"
 
 #include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
 
 namespace {
 
@@ -27,10 +33,8 @@ SyntheticOptions scene(int bodies, int pairs, int vertices) {
   return o;
 }
 
-template <class SolverType>
-void solve(benchmark::State& state, const SyntheticOptions& options) {
+void solve_with(benchmark::State& state, oba::qp::Solver& solver, const SyntheticOptions& options) {
   const oba::qp::Problem problem = oba::qp::testing::make_position_update_qp(options).problem;
-  SolverType solver;
   int iterations = 0;
   bool optimal = true;
   for (auto _ : state) {
@@ -43,6 +47,12 @@ void solve(benchmark::State& state, const SyntheticOptions& options) {
   state.counters["n"] = problem.num_variables();
   state.counters["iterations"] = iterations;
   state.counters["optimal"] = optimal ? 1 : 0;
+}
+
+template <class SolverType>
+void solve(benchmark::State& state, const SyntheticOptions& options) {
+  SolverType solver;
+  solve_with(state, solver, options);
 }
 
 void BM_Cubejam_Oba(benchmark::State& s) { solve<oba::qp::InteriorPointSolver>(s, scene(100, 170, 4)); }
@@ -60,11 +70,32 @@ void BM_Growth_Clp(benchmark::State& s) {
   solve<oba::qp::ClpSolver>(s, scene(pairs * 10 / 17, pairs, 4));
 }
 
+// The child process's cost: the same backend in-process and isolated, with
+// `range(0)` MB of the caller's memory written first (a fork copies the
+// page tables, and the pages the caller writes while the child lives).
+// Wall-clock time: the child's processor time is not the caller's.
+void isolation(benchmark::State& s, bool isolated) {
+  std::vector<char> ballast(static_cast<size_t>(s.range(0)) << 20, 1);
+  benchmark::DoNotOptimize(ballast.data());
+  std::unique_ptr<oba::qp::Solver> solver = std::make_unique<oba::qp::InteriorPointSolver>();
+  if (isolated) solver = std::make_unique<oba::qp::IsolatedSolver>(std::move(solver), 60.0);
+  solve_with(s, *solver, scene(10, 20, 4));
+}
+void BM_Small_Oba(benchmark::State& s) { isolation(s, false); }
+void BM_Small_IsolatedOba(benchmark::State& s) { isolation(s, true); }
+void BM_Cubejam_IsolatedClp(benchmark::State& s) {
+  oba::qp::IsolatedSolver solver(std::make_unique<oba::qp::ClpSolver>(), 60.0);
+  solve_with(s, solver, scene(100, 170, 4));
+}
+
 BENCHMARK(BM_Cubejam_Oba)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cubejam_Clp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hourglass_Oba)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hourglass_Clp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Growth_Oba)->RangeMultiplier(2)->Range(50, 3200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Growth_Clp)->RangeMultiplier(2)->Range(50, 3200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Small_Oba)->Arg(0)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Small_IsolatedOba)->Arg(0)->Arg(64)->Arg(512)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cubejam_IsolatedClp)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -38,24 +38,37 @@ TEST(PositionUpdate, TwoBodiesWantingOnePlaceShareTheMoveEqually) {
   EXPECT_FALSE(stats.hit_iteration_cap);
 }
 
-// The look-ahead is the pair's: two balls 5 cm apart (beyond close_distance,
-// 2 cm) falling together by 0.3 m never approach each other and are no close
-// pair; moving 3 cm towards each other each, they are one, and stop touching.
+// The look-ahead is the pair's, and counts only motion along the normal:
+// two balls 5 cm apart (beyond close_distance, 2 cm) falling together by
+// 0.3 m, moving 0.3 m apart, or sliding 0.3 m past each other never come
+// closer and are no close pair; moving 3 cm towards each other each, they
+// are one, and stop touching.
 TEST(PositionUpdate, LookAheadCountsOnlyMotionTowardsEachOther) {
   const Shape ball = Shape::build({ConvexPart::make_sphere(Vec3::Zero(), 0.1)}).value();
-  for (const bool approaching : {false, true}) {
+  struct Motion {
+    const char* name;
+    Vec3 of_a;  // b moves by the mirror image, −of_a
+    bool approaching;
+  };
+  for (const Motion& m : {Motion{"together", Vec3::Zero(), false}, Motion{"apart", Vec3(-0.3, 0, 0), false},
+                          Motion{"sliding past", Vec3(0, 0.3, 0), false}, Motion{"closing", Vec3(0.03, 0, 0), true}}) {
     World w = test::empty_world(Vec3::Zero());
     const int a = test::add_body(w, ball, Vec3(-0.125, 0, 0));
     const int b = test::add_body(w, ball, Vec3(0.125, 0, 0));
     PositionTargets t = targets_at_current(w);
-    const Vec3 fall(0, 0, -0.3), closing(0.03, 0, 0);
-    t.pose[a].position += fall + (approaching ? closing : Vec3::Zero());
-    t.pose[b].position += fall - (approaching ? closing : Vec3::Zero());
+    const Vec3 fall(0, 0, -0.3);
+    t.pose[a].position += fall + m.of_a;
+    t.pose[b].position += fall - m.of_a;
     PositionUpdate update(qp::Backend::Oba);
     const PositionUpdateStats stats = update.run(w, t);
-    EXPECT_EQ(stats.close_pairs, approaching ? 1 : 0) << "approaching " << approaching;
-    EXPECT_NEAR(w.bodies[a].x.z(), -0.3, 1e-9);
-    EXPECT_NEAR(w.bodies[b].x.x() - w.bodies[a].x.x(), approaching ? 0.2 : 0.25, 1e-6) << "approaching " << approaching;
+    EXPECT_EQ(stats.close_pairs, m.approaching ? 1 : 0) << m.name;
+    EXPECT_NEAR(w.bodies[a].x.z(), -0.3, 1e-9) << m.name;
+    if (m.approaching) {
+      EXPECT_NEAR(w.bodies[b].x.x() - w.bodies[a].x.x(), 0.2, 1e-6);
+    } else {
+      EXPECT_NEAR((w.bodies[a].x - t.pose[a].position).norm(), 0.0, 1e-12) << m.name;
+      EXPECT_NEAR((w.bodies[b].x - t.pose[b].position).norm(), 0.0, 1e-12) << m.name;
+    }
     EXPECT_LE(stats.max_overlap, 1e-6);
   }
 }

@@ -8,6 +8,7 @@ add_library(oba_qp STATIC
   standard_form.cpp
   kkt_system.cpp
   interior_point_solver.cpp
+  isolated_solver.cpp
   qps.cpp
   polish.cpp)
 target_link_libraries(oba_qp PUBLIC oba_options PRIVATE PkgConfig::CLP)

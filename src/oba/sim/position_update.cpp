@@ -35,10 +35,18 @@ BodyReach reach_of(const World& world, const Body& b, const Pose& target) {
 }
 
 // How much closer the bodies of a pair may come on their way to the targets:
-// the relative displacement plus both sweeps. Bodies that move together do
-// not approach each other; a bound of each body's own distance (|Δx_a| +
-// |Δx_b|) made every neighbour of a falling grid of spheres a close pair.
-double pair_reach(const BodyReach& a, const BodyReach& b) { return (a.shift - b.shift).norm() + a.sweep + b.sweep; }
+// the approach of their translations along the separating plane's normal n
+// (from A to B), plus both sweeps. Translated by s relative to A, B's gap
+// along n becomes gap + s·n, and a positive gap along any direction
+// separates two convex bodies, so only the part of the relative shift
+// against n can close the pair. Bodies that move together or apart do not
+// approach each other: a bound of each body's own distance (|Δx_a| + |Δx_b|)
+// made every neighbour of a falling grid of spheres a close pair, and the
+// norm |Δx_a − Δx_b| still paired every sphere of a pile pressed into the
+// Hourglass's funnel with those two layers above it (12,800 pairs).
+double pair_reach(const BodyReach& a, const BodyReach& b, const Vec3& n) {
+  return std::max(0.0, (a.shift - b.shift).dot(n)) + a.sweep + b.sweep;
+}
 
 }  // namespace
 
@@ -79,7 +87,7 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
     const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
     auto it = index_.find(cp.parts);
     if (it == index_.end()) {
-      if (cp.plane.distance >= s.close_distance + pair_reach(reach[a], reach[b])) continue;
+      if (cp.plane.distance >= s.close_distance + pair_reach(reach[a], reach[b], cp.plane.n)) continue;
       it = index_.emplace(cp.parts, static_cast<int>(pairs_.size())).first;
       ClosePair fresh;
       fresh.parts = cp.parts;
@@ -101,7 +109,8 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
     const collision::PlacedPart pb = collision::place(world, poses_, pp.body_b, pp.part_b);
     if (seen[k] == 0) pair.plane = collision::separating_plane(pa, pb, detector_.cache(pp), detector_.scratch());
     collision::tangent_frame(pair.plane.n, pair.nx, pair.ny);
-    const double look_ahead = pair_reach(reach[static_cast<size_t>(pp.body_a)], reach[static_cast<size_t>(pp.body_b)]);
+    const double look_ahead =
+        pair_reach(reach[static_cast<size_t>(pp.body_a)], reach[static_cast<size_t>(pp.body_b)], pair.plane.n);
     collision::find_critical_vertices(pa, pb, pair.plane, s.slab_width + look_ahead, critical_scratch_);
     for (int v : critical_scratch_.a) added += ClosePair::add_critical(pair.critical_a, v) ? 1 : 0;
     for (int v : critical_scratch_.b) added += ClosePair::add_critical(pair.critical_b, v) ? 1 : 0;
@@ -206,8 +215,9 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     if (!guessed) {
       result = solve_polished(*solver_, problem_, kStalledGap);
       // The interior-point method can stall on a degenerate QP, as on the
-      // response stages' (stage_qp.h): the reference backend gets a try
-      // before the loop takes the QP for infeasible.
+      // response stages' (stage_qp.h): the reference backend gets a try,
+      // on QPs small enough for it (fallback_worthwhile), before the loop
+      // takes the QP for infeasible.
       if (stage_failed(result) && result.status != qp::Status::PrimalInfeasible && fallback_worthwhile(problem_)) {
         result = solve_polished(fallback_solver(fallback_), problem_, kStalledGap);
       }

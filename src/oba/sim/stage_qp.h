@@ -2,7 +2,9 @@
 #pragma once
 
 #include <algorithm>
+#include <memory>
 
+#include "oba/qp/isolated_solver.h"
 #include "oba/qp/polish.h"
 #include "oba/qp/solver.h"
 
@@ -86,8 +88,18 @@ inline bool stage_failed(const qp::Result& r) { return r.status != qp::Status::O
 inline constexpr int kFallbackMaxVariables = 2000;
 inline bool fallback_worthwhile(const qp::Problem& p) { return p.num_variables() <= kFallbackMaxVariables; }
 
+// Clp runs in a child process (qp/isolated_solver.h), so that an abort
+// inside it fails the one QP instead of ending the run, and a child still
+// running after kFallbackWallSeconds is stopped. The limit is there for the
+// hangs (Clp's own limit of 60 s did not stop them): twice Clp's limit, so
+// that a result depends on the machine's speed only where Clp would have
+// run past its own.
+inline constexpr double kFallbackWallSeconds = 120.0;
+
 inline qp::Solver& fallback_solver(std::unique_ptr<qp::Solver>& fallback) {
-  if (fallback == nullptr) fallback = qp::make_solver(qp::Backend::Clp, stage_qp_settings());
+  if (fallback == nullptr)
+    fallback = std::make_unique<qp::IsolatedSolver>(qp::make_solver(qp::Backend::Clp, stage_qp_settings()),
+                                                    kFallbackWallSeconds);
   return *fallback;
 }
 
