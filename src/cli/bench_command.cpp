@@ -16,6 +16,7 @@
 #include <fstream>
 #include <memory>
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -184,6 +185,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
     sim.set_qp_log(&log);
   }
   const std::clock_t cpu_start = std::clock();
+  auto last_line = std::chrono::steady_clock::now();
   while (m.frames < frames && !interrupt_requested()) {
     if (release.every > 0) release_due(world, sim, release);
     const FrameStats s = sim.step();
@@ -200,9 +202,15 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
     m.acceleration_seconds += s.acceleration_seconds;
     m.rd_seconds += s.rd_seconds;
     m.warnings += s.warnings;
-    if (!quiet && m.frames % 10 == 0)
+    // A line every ten frames, and after any frame that ends 30 s or more
+    // after the last line: the Hourglass's and the Robot's frames can take
+    // minutes.
+    const auto now = std::chrono::steady_clock::now();
+    if (!quiet && (m.frames % 10 == 0 || now - last_line >= std::chrono::seconds(30))) {
       std::fprintf(stderr, "  %s: frame %d/%d, %.1f ms/frame\n", m.scene.c_str(), m.frames, frames,
                    1e3 * m.seconds / m.frames);
+      last_line = now;
+    }
   }
   m.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   if (m.frames > 0) {

@@ -39,8 +39,9 @@ void Progress::update(int done) {
     std::fprintf(stderr, "\r[%s%s] %d/%d frames  %.1f ms/frame  ETA %s ", std::string(filled, '#').c_str(),
                  std::string(kWidth - filled, '-').c_str(), done, total_, ms, clock_text(eta).c_str());
     std::fflush(stderr);
-  } else if (done % every_ == 0 || done == total_) {
+  } else if (done % every_ == 0 || done == total_ || t - last_line_ >= kLineSeconds) {
     std::fprintf(stderr, "frame %d/%d  %.1f ms/frame  ETA %s\n", done, total_, ms, clock_text(eta).c_str());
+    last_line_ = t;
   }
 }
 

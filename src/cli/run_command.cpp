@@ -268,7 +268,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", opt->out, "Output folder (default: out/<scene name>)");
   cmd->add_option("--progress-every", opt->progress_every,
-                  "When standard error is not a terminal, print a progress line every N frames")
+                  "When standard error is not a terminal, print a progress line every N frames "
+                  "(and after any frame that ends 30 s after the last line)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--glb-every", opt->glb_every, "Rewrite the .glb every N frames during the run (0: only at the end)")
       ->check(CLI::NonNegativeNumber);

@@ -122,10 +122,14 @@ Result decode(const Problem& problem, const std::string& message) {
   r.iterations = h.iterations;
   r.objective = h.objective;
   r.residuals = h.residuals;
-  const double* data = reinterpret_cast<const double*>(message.data() + 1 + sizeof h);
-  r.x = Eigen::Map<const Eigen::VectorXd>(data, h.x_size);
-  r.y = Eigen::Map<const Eigen::VectorXd>(data + h.x_size, h.y_size);
-  r.z = Eigen::Map<const Eigen::VectorXd>(data + h.x_size + h.y_size, h.z_size);
+  // Copied, not mapped: after the one-byte tag the doubles are not aligned.
+  const char* data = message.data() + 1 + sizeof h;
+  for (Eigen::VectorXd* v : {&r.x, &r.y, &r.z}) {
+    const Eigen::Index size = v == &r.x ? h.x_size : v == &r.y ? h.y_size : h.z_size;
+    v->resize(size);
+    std::memcpy(v->data(), data, sizeof(double) * static_cast<std::size_t>(size));
+    data += sizeof(double) * static_cast<std::size_t>(size);
+  }
   return r;
 }
 
