@@ -124,12 +124,14 @@ Result decode(const Problem& problem, const std::string& message) {
   r.residuals = h.residuals;
   // Copied, not mapped: after the one-byte tag the doubles are not aligned.
   const char* data = message.data() + 1 + sizeof h;
-  for (Eigen::VectorXd* v : {&r.x, &r.y, &r.z}) {
-    const Eigen::Index size = v == &r.x ? h.x_size : v == &r.y ? h.y_size : h.z_size;
-    v->resize(size);
-    std::memcpy(v->data(), data, sizeof(double) * static_cast<std::size_t>(size));
+  auto read = [&data](Eigen::VectorXd& v, Eigen::Index size) {
+    v.resize(size);
+    std::memcpy(v.data(), data, sizeof(double) * static_cast<std::size_t>(size));
     data += sizeof(double) * static_cast<std::size_t>(size);
-  }
+  };
+  read(r.x, h.x_size);
+  read(r.y, h.y_size);
+  read(r.z, h.z_size);
   return r;
 }
 
