@@ -91,9 +91,11 @@ inline bool fallback_worthwhile(const qp::Problem& p) { return p.num_variables()
 // Clp runs in a child process (qp/isolated_solver.h), so that an abort
 // inside it fails the one QP instead of ending the run, and a child still
 // running after kFallbackWallSeconds is stopped. The limit is there for the
-// hangs (Clp's own limit of 60 s did not stop them): twice Clp's limit, so
-// that a result depends on the machine's speed only where Clp would have
-// run past its own.
+// hangs (Clp's own limit of 60 s per method did not stop them). It is twice
+// that limit, not the three times that ClpSolver's Automatic mode could use
+// across its three methods: a result depends on the machine's speed only
+// for a QP that keeps Clp busy for two minutes (the long random piles whose
+// QPs Clp rescues all pass with this limit).
 inline constexpr double kFallbackWallSeconds = 120.0;
 
 inline qp::Solver& fallback_solver(std::unique_ptr<qp::Solver>& fallback) {
