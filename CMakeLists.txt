@@ -46,6 +46,7 @@ endif()
 
 add_subdirectory(src/oba)
 add_subdirectory(src/cli)
+add_subdirectory(blender)  # the Blender add-on's zip
 
 if(OBA_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,92 @@
+"""One "Simulate with oba": export, volumes, the background run, the import.
+
+The operator drives a SimulationJob from a timer (operators.py); the tests
+drive the same object synchronously. Nothing in the .blend changes before
+finish() succeeds: a cancelled or failed job leaves the scene as it was.
+"""
+import json
+import os
+import shutil
+import tempfile
+
+from . import export, keyframes, runner
+
+
+class JobError(Exception):
+    """The job stopped; the message says why (oba's messages included)."""
+
+
+def solver_settings(props):
+    """The scene's oba settings (properties.ObaSceneSettings) as scene keys."""
+    return {"hybrid": {"c_max": props.c_max, "v_min": props.v_min},
+            "restitution_threshold": props.restitution_threshold}
+
+
+class SimulationJob:
+    def __init__(self, scene, depsgraph, oba, settings=None, out_dir=""):
+        """Exports `scene`, asks oba for the volumes and starts the run.
+        `out_dir` keeps oba's files (scene.json, trajectory.csv,
+        animation.glb, stats.csv) there; empty: a temporary folder, removed
+        when the job ends. Raises JobError when there is nothing to run."""
+        self.scene = scene
+        self.keep = bool(out_dir)
+        self.dir = os.path.abspath(out_dir) if out_dir else tempfile.mkdtemp(prefix="oba-blender-")
+        self.run = None
+        self.keyed = 0
+        self.exported = export.export_scene(scene, depsgraph, settings)
+        self.report = self.exported.report
+        if self.report.errors:
+            self.close()
+            raise JobError("; ".join(self.report.errors))
+        names = [b.name for b in self.exported.bodies]
+        try:
+            os.makedirs(self.dir, exist_ok=True)
+            self.scene_path = os.path.join(self.dir, "scene.json")
+            self._write(self.exported.to_json())
+            volumes = runner.volumes(oba, self.scene_path, names)
+            self._write(self.exported.to_json(volumes))
+            self.run = runner.Run(oba, self.scene_path, self.dir, names)
+        except (OSError, runner.ObaError) as e:
+            self.close()
+            raise JobError(str(e)) from e
+
+    def _write(self, scene_json):
+        with open(self.scene_path, "w") as f:
+            json.dump(scene_json, f, indent=1)
+
+    def poll(self):
+        """None while oba runs, else its exit code."""
+        return self.run.poll()
+
+    def progress(self):
+        return self.run.progress()
+
+    def cancel(self):
+        """Stops oba; the scene stays as it was."""
+        self.run.cancel()
+        self.close()
+
+    def finish(self):
+        """After oba ended: keys the objects (returns how many), or raises
+        JobError with oba's messages."""
+        try:
+            code = self.run.wait()
+            if code != 0:
+                raise JobError(f"oba run failed (exit code {code}): {self.run.messages()}")
+            samples = keyframes.read_trajectory(os.path.join(self.dir, "trajectory.csv"))
+            last = min(len(s) for s in samples.values()) - 1
+            if last != self.exported.frames:
+                raise JobError(f"oba's trajectory ends at frame {last}, not {self.exported.frames}")
+            self.keyed = keyframes.apply_trajectory(self.scene, self.exported, samples)
+            return self.keyed
+        finally:
+            self.close()
+
+    def run_to_end(self):
+        """The whole job synchronously (scripts and tests)."""
+        self.run.wait()
+        return self.finish()
+
+    def close(self):
+        if not self.keep and os.path.isdir(self.dir):
+            shutil.rmtree(self.dir, ignore_errors=True)

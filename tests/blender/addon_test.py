@@ -1,0 +1,413 @@
+# The Blender add-on's tests (docs/blender.md), one scenario a run:
+#
+#   blender -b --factory-startup --python addon_test.py -- SCENARIO OBA POSE_CHECK OUT ADDON_DIR ZIP
+#
+# pile     a floor, twenty boxes and spheres, a convex-hull mesh and a compound:
+#          export -> oba run -> import; keys on every active object at the
+#          scene's fps, poses equal to oba's trajectory and no overlaps
+#          (pose_check), masses, the initial-velocity property, a second
+#          import replaces the keys, clearing restores the scene
+# paddle   an animated passive paddle pushes three boxes along its keyed path
+# report   a non-convex mesh is reported, an unmappable object listed, loose
+#          parts become parts; the operator runs headless; oba's refusal of
+#          overlapping objects comes back naming them
+# cancel   a cancelled run leaves the scene and the saved .blend unchanged
+# install  the zip installs through Blender's add-on installer and simulates
+#
+# Exits 0 when every check passes, 1 when one fails.
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import bpy
+
+scenario, oba, pose_check, out, addon_dir, addon_zip = sys.argv[sys.argv.index("--") + 1:]
+failures = []
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+        print("addon_test: FAIL:", message)
+    return condition
+
+
+def fresh_out():
+    if os.path.isdir(out):
+        shutil.rmtree(out)
+    os.makedirs(out)
+
+
+def enable_addon():
+    import addon_utils
+    if addon_dir not in sys.path:
+        sys.path.insert(0, addon_dir)
+    addon_utils.enable("oba_blender", default_set=True)
+    bpy.context.preferences.addons["oba_blender"].preferences.oba_path = oba
+    import oba_blender
+    return oba_blender
+
+
+def rigid(obj, kind='ACTIVE', shape='BOX', mass=1.0, friction=0.5, restitution=0.0):
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    bpy.ops.rigidbody.object_add()
+    rb = obj.rigid_body
+    rb.type = kind
+    rb.collision_shape = shape
+    rb.mass = mass
+    rb.friction = friction
+    rb.restitution = restitution
+    return obj
+
+
+def cube(name, size, location, scale=(1, 1, 1), rotation=(0, 0, 0)):
+    bpy.ops.mesh.primitive_cube_add(size=size, location=location, rotation=rotation)
+    obj = bpy.context.object
+    obj.name = name
+    obj.scale = scale
+    return obj
+
+
+def new_scene(fps, start, end):
+    """An empty scene; the factory settings disable add-ons, so the add-on
+    is enabled again (except for the install scenario, which installs it)."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    if scenario != "install":
+        enable_addon()
+    scene = bpy.context.scene
+    scene.render.fps = fps
+    scene.frame_start, scene.frame_end = start, end
+    return scene
+
+
+def build_pile(frame_end=41):
+    """The issue's scene: a ground plane (Box shape), twenty boxes and
+    spheres in two layers, a cone with a Convex Hull shape and an L of two
+    boxes under a Compound Parent; 25 fps, frames 1-41."""
+    scene = new_scene(25, 1, frame_end)
+    bpy.ops.mesh.primitive_plane_add(size=8, location=(0, 0, 0))
+    bpy.context.object.name = "Floor"
+    rigid(bpy.context.object, 'PASSIVE', 'BOX', friction=0.6)
+    for i in range(20):
+        ix, iy, layer = i % 5, (i // 5) % 2, i // 10
+        location = (-1.6 + 0.8 * ix + 0.4 * layer, -0.4 + 0.8 * iy + 0.3 * layer, 0.5 + 0.8 * layer + 0.05 * ix)
+        if i % 2 == 0:
+            obj = cube(f"Box{i:02d}", 0.4, location, scale=(1, 1.4, 0.7) if i % 4 == 0 else (1, 1, 1),
+                       rotation=(0.3 * i, 0.2, 0.1 * i))
+            rigid(obj, 'ACTIVE', 'BOX', mass=1 + 0.1 * i, friction=0.4 + 0.01 * i, restitution=0.2)
+        else:
+            bpy.ops.mesh.primitive_uv_sphere_add(radius=0.2, segments=16, ring_count=8, location=location)
+            obj = bpy.context.object
+            obj.name = f"Ball{i:02d}"
+            rigid(obj, 'ACTIVE', 'SPHERE', mass=0.5 + 0.05 * i, friction=0.3, restitution=0.5)
+    bpy.data.objects["Box00"]["oba_velocity"] = (0.5, 0.0, 0.0)
+    # The cone and the L have their centres of mass off their origins; tilted,
+    # they topple, so their keys test the move from centre to origin.
+    bpy.ops.mesh.primitive_cone_add(vertices=12, radius1=0.3, depth=0.5, location=(2.6, 0, 0.6), rotation=(0.7, 0, 0))
+    bpy.context.object.name = "Cone"
+    rigid(bpy.context.object, 'ACTIVE', 'CONVEX_HULL', mass=2.0)
+    parent = cube("L", 0.2, (-2.6, 0, 0.8))
+    rigid(parent, 'ACTIVE', 'COMPOUND', mass=3.0)
+    parent["oba_angular_velocity"] = (0.0, 0.0, 4.0)
+    for name, offset, scale in (("L arm", (0.2, 0, 0), (3, 1, 1)), ("L leg", (0, 0, 0.2), (1, 1, 3))):
+        child = cube(name, 0.2, (-2.6 + offset[0], offset[1], 0.8 + offset[2]), scale=scale)
+        rigid(child, 'ACTIVE', 'BOX')
+        child.parent = parent
+        child.matrix_parent_inverse = parent.matrix_world.inverted()
+    return scene
+
+
+def fingerprint(scene):
+    """Everything a run could change, as comparable values."""
+    state = {"frame": scene.frame_current, "range": (scene.frame_start, scene.frame_end),
+             "fps": (scene.render.fps, scene.render.fps_base), "scene props": sorted(scene.keys()),
+             "world": scene.rigidbody_world.enabled, "actions": sorted(a.name for a in bpy.data.actions),
+             "counts": (len(bpy.data.objects), len(bpy.data.meshes), len(bpy.data.texts))}
+    for o in scene.objects:
+        curves = []
+        if o.animation_data and o.animation_data.action:
+            for fc in o.animation_data.action.fcurves:
+                curves.append((fc.data_path, fc.array_index, [tuple(k.co) for k in fc.keyframe_points]))
+        state[o.name] = ([tuple(r) for r in o.matrix_world], o.rotation_mode, sorted(o.keys()), curves)
+    return state
+
+
+def run_job(addon, scene, settings=None):
+    job = addon.job.SimulationJob(scene, bpy.context.evaluated_depsgraph_get(), oba, settings, out)
+    for level, message in job.report.lines():
+        print(f"addon_test: report {level}: {message}")
+    return job, job.run_to_end()
+
+
+def judge_poses(scene, exported, name="poses.csv"):
+    """Writes what Blender shows at every keyed frame (each exported
+    object's world pose, metres) and lets pose_check compare it with oba's
+    trajectory and look for overlaps."""
+    path = os.path.join(out, name)
+    unit = exported.unit
+    with open(path, "w") as f:
+        f.write("frame,name,x,y,z,qw,qx,qy,qz\n")
+        for frame in range(scene.frame_start, scene.frame_end + 1):
+            scene.frame_set(frame)
+            for b in exported.bodies:
+                location, rotation, _ = scene.objects[b.name].matrix_world.decompose()
+                name_field = '"' + b.name.replace('"', '""') + '"'
+                values = [c * unit for c in location] + list(rotation)
+                f.write(f"{frame - scene.frame_start},{name_field}," + ",".join(repr(v) for v in values) + "\n")
+    result = subprocess.run([pose_check, os.path.join(out, "scene.json"), os.path.join(out, "trajectory.csv"), path],
+                            capture_output=True, text=True)
+    print(result.stdout.strip(), result.stderr.strip())
+    check(result.returncode == 0, f"pose_check failed: {result.stdout.strip()} {result.stderr.strip()}")
+    return result.stdout
+
+
+def keyed_frames(obj):
+    """data path -> [[frames of the keys] per index], and the interpolations."""
+    curves = {}
+    interpolations = set()
+    for fc in obj.animation_data.action.fcurves:
+        curves.setdefault(fc.data_path, {})[fc.array_index] = [k.co[0] for k in fc.keyframe_points]
+        interpolations |= {k.interpolation for k in fc.keyframe_points}
+    return curves, interpolations
+
+
+def check_keys(scene, exported):
+    frames = list(range(scene.frame_start, scene.frame_end + 1))
+    dynamic = [b for b in exported.bodies if b.kind == "dynamic"]
+    for b in dynamic:
+        obj = scene.objects[b.name]
+        if not check(obj.animation_data and obj.animation_data.action, f"{b.name} has no action"):
+            continue
+        curves, interpolations = keyed_frames(obj)
+        check(sorted(curves) == ["location", "rotation_quaternion"], f"{b.name}: curves {sorted(curves)}")
+        for path, size in (("location", 3), ("rotation_quaternion", 4)):
+            for i in range(size):
+                check(curves.get(path, {}).get(i) == frames, f"{b.name} {path}[{i}] keys are not on frames "
+                      f"{frames[0]}-{frames[-1]}")
+        check(interpolations == {'LINEAR'}, f"{b.name}: interpolations {interpolations}")
+        check(obj.rotation_mode == 'QUATERNION', f"{b.name}: rotation mode {obj.rotation_mode}")
+    return len(dynamic)
+
+
+def scenario_pile(addon):
+    fresh_out()
+    scene = build_pile()
+    original = {o.name: [tuple(r) for r in o.matrix_world] for o in scene.objects}
+    job, keyed = run_job(addon, scene)
+    ex = job.exported
+    kinds = sorted(b.kind for b in ex.bodies)
+    check(kinds.count("dynamic") == 22 and kinds.count("static") == 1, f"kinds {kinds}")
+    check(not ex.report.unmapped, f"unmapped {ex.report.unmapped}")
+    check(keyed == 22, f"{keyed} objects keyed, expected 22")
+    with open(os.path.join(out, "scene.json")) as f:
+        exported_json = json.load(f)
+    check(abs(exported_json["frame_time"] - 1 / 25) < 1e-15 and exported_json["frames"] == 40,
+          f"frame_time {exported_json['frame_time']}, frames {exported_json['frames']}: not the scene's 25 fps, 1-41")
+    check(scene.render.fps == 25, "the scene's frame rate changed")
+    shapes = {s["name"]: s for s in exported_json["shapes"]}
+    check(shapes["shape:Cone"]["type"] == "hull", "the cone is not a hull")
+    check(shapes["shape:L"]["type"] == "compound" and len(shapes["shape:L"]["parts"]) == 2,
+          "the compound is not two parts")
+    check(check_keys(scene, ex) == 22, "not every active object is checked")
+
+    samples = addon.keyframes.read_trajectory(os.path.join(out, "trajectory.csv"))
+    first, last = samples["Box00"][0], samples["Box00"][-1]
+    check(last[0] == 40, f"the trajectory ends at frame {last[0]}")
+    with open(os.path.join(out, "trajectory.csv")) as f:
+        rows = f.read().splitlines()
+    box0_row0 = next(r for r in rows if r.startswith("0,0,") and ",Box00," in r).split(",")
+    check(abs(float(box0_row0[11]) - 0.5) < 1e-12, f"Box00 starts at vx {box0_row0[11]}, not oba_velocity's 0.5")
+    l_row0 = next(r for r in rows if r.startswith("0,0,") and ",L," in r).split(",")
+    check(abs(float(l_row0[16]) - 4.0) < 1e-12, f"L starts at wz {l_row0[16]}, not oba_angular_velocity's 4")
+    check(any(abs(a - b) > 0.05 for a, b in zip(first[1], last[1])), "Box00 did not move")
+    masses = addon.runner.volumes(oba, os.path.join(out, "scene.json"), [b.name for b in ex.bodies])
+    for b in ex.bodies:
+        if b.kind == "dynamic":
+            blender_mass = bpy.data.objects[b.name].rigid_body.mass
+            check(abs(masses[b.name] - blender_mass) <= 2e-5 * blender_mass,
+                  f"{b.name}: oba's mass {masses[b.name]} is not Blender's {blender_mass}")
+    judge_poses(scene, ex)
+
+    # A second import replaces the keys.
+    addon.keyframes.apply_trajectory(scene, ex, samples)
+    check_keys(scene, ex)
+    check(len(bpy.data.actions) == 22, f"{len(bpy.data.actions)} actions after a second import, expected 22")
+    # Clearing removes them and puts each object back at its start.
+    cleared = addon.keyframes.clear_keyframes(scene)
+    check(cleared == 22, f"{cleared} objects cleared")
+    check(scene.rigidbody_world.enabled, "the Rigid Body World is still off after clearing")
+    scene.frame_set(scene.frame_start)
+    for o in scene.objects:
+        if o.animation_data and o.animation_data.action and o.animation_data.action.fcurves:
+            check(False, f"{o.name} still has curves after clearing")
+        error = max(abs(a - b) for ra, rb in zip(original[o.name], [tuple(r) for r in o.matrix_world])
+                    for a, b in zip(ra, rb))
+        check(error < 1e-6, f"{o.name} is {error} away from its start after clearing")
+        check(o.rotation_mode == 'XYZ', f"{o.name}: rotation mode {o.rotation_mode} after clearing")
+
+
+def scenario_paddle(addon):
+    fresh_out()
+    scene = new_scene(30, 1, 31)
+    rigid(cube("Floor", 2, (0, 0, -0.1), scale=(3, 1.5, 0.1)), 'PASSIVE', 'BOX', friction=0.5)
+    paddle = rigid(cube("Paddle", 1, (-1.5, 0, 0.16), scale=(0.1, 1.2, 0.3)), 'PASSIVE', 'BOX')
+    paddle.rigid_body.kinematic = True
+    paddle.keyframe_insert("location", frame=1)
+    paddle.location.x = 1.0
+    paddle.keyframe_insert("location", frame=31)  # Bezier keys: the path follows Blender's curve
+    boxes = []
+    for i, x in enumerate((-0.8, -0.2, 0.4)):
+        boxes.append(rigid(cube(f"Box{i}", 0.3, (x, 0.05 * i, 0.151)), 'ACTIVE', 'BOX', mass=0.5, friction=0.4))
+    job, keyed = run_job(addon, scene)
+    check(keyed == 3, f"{keyed} objects keyed")
+    with open(os.path.join(out, "scene.json")) as f:
+        exported_json = json.load(f)
+    path = exported_json["paths"][0]["keyframes"]
+    check(len(path) == 31, f"the paddle's path has {len(path)} keys, expected one a frame (31)")
+    check(abs(path[15]["position"][0] - paddle.animation_data.action.fcurves[0].evaluate(16)) < 1e-6,
+          "the paddle's path at frame 16 is not its keyed location")
+    judge_poses(scene, job.exported)
+    scene.frame_set(31)
+    for i, box in enumerate(boxes):
+        moved = box.matrix_world.translation.x - (-0.8, -0.2, 0.4)[i]
+        print(f"addon_test: {box.name} pushed {moved:.3f} m along x")
+        check(moved > 0.5, f"{box.name} moved {moved} m along x: the paddle did not push it")
+        check(box.matrix_world.translation.x > paddle.matrix_world.translation.x,
+              f"{box.name} is behind the paddle at the end")
+
+
+def l_block(name):
+    import bmesh
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    outline = [(0, 0), (0.6, 0), (0.6, 0.2), (0.2, 0.2), (0.2, 0.6), (0, 0.6)]
+    bottom = [bm.verts.new((x, y, 0)) for x, y in outline]
+    top = [bm.verts.new((x, y, 0.2)) for x, y in outline]
+    bm.faces.new(list(reversed(bottom)))
+    bm.faces.new(top)
+    for i in range(6):
+        j = (i + 1) % 6
+        bm.faces.new((bottom[i], bottom[j], top[j], top[i]))
+    bmesh.ops.recalc_face_normals(bm, faces=bm.faces)
+    bm.to_mesh(mesh)
+    bm.free()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.collection.objects.link(obj)
+    return obj
+
+
+def two_cubes(name):
+    import bmesh
+    from mathutils import Matrix
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    for x in (-0.3, 0.3):
+        bmesh.ops.create_cube(bm, size=0.3, matrix=Matrix.Translation((x, 0, 0)))
+    bm.to_mesh(mesh)
+    bm.free()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.collection.objects.link(obj)
+    return obj
+
+
+def scenario_report(addon):
+    fresh_out()
+    scene = new_scene(24, 1, 11)
+    scene.oba.output_dir = out
+    rigid(cube("Floor", 2, (0, 0, -0.1), scale=(3, 3, 0.1)), 'PASSIVE', 'BOX')
+    block = l_block("L block")
+    block.location = (-1, -1, 0.3)
+    rigid(block, 'ACTIVE', 'MESH')
+    pair = two_cubes("Two cubes")
+    pair.location = (1, 1, 0.5)
+    rigid(pair, 'ACTIVE', 'MESH')
+    empty = bpy.data.objects.new("Empty mesh", bpy.data.meshes.new("Empty mesh"))
+    scene.collection.objects.link(empty)
+    empty.location = (0, 1.5, 1)
+    rigid(empty, 'ACTIVE', 'CONVEX_HULL')
+    bpy.ops.mesh.primitive_cylinder_add(radius=0.2, depth=0.5, location=(1, -1, 0.5))
+    bpy.context.object.name = "Tube"
+    rigid(bpy.context.object, 'ACTIVE', 'CYLINDER')
+
+    ex = addon.export.export_scene(scene, bpy.context.evaluated_depsgraph_get())
+    for level, message in ex.report.lines():
+        print(f"addon_test: report {level}: {message}")
+    check(any("'L block'" in w and "not convex" in w for w in ex.report.warnings),
+          f"the non-convex L block is not reported: {ex.report.warnings}")
+    check(not any("'Two cubes'" in w for w in ex.report.warnings), "the convex parts of 'Two cubes' are reported")
+    check([name for name, _ in ex.report.unmapped] == ["Empty mesh"], f"unmapped: {ex.report.unmapped}")
+    check(any("'Empty mesh' is not simulated" in w for w in ex.report.warnings), "the unmapped object is not listed")
+    check(any("'Tube'" in n and "prism" in n for n in ex.report.notes), "the cylinder's approximation is not noted")
+    shapes = {s["name"]: s for s in ex.to_json()["shapes"]}
+    check(shapes["shape:Two cubes"]["type"] == "compound" and len(shapes["shape:Two cubes"]["parts"]) == 2,
+          "the two loose parts are not two parts")
+    check(shapes["shape:L block"]["type"] == "hull", "the L block is not hulled")
+    check(shapes["shape:Tube"]["type"] == "prism", "the cylinder is not a prism")
+
+    # The operator, headless: the whole job at once, reports included.
+    result = bpy.ops.oba.simulate()
+    check(result == {'FINISHED'}, f"oba.simulate returned {result}")
+    check(addon.keyframes.keyed_objects(scene) and bpy.data.objects["L block"].get("oba_keyed"),
+          "the operator keyed nothing")
+    check(not bpy.data.objects["Empty mesh"].get("oba_keyed"), "the unmapped object was keyed")
+    check(bpy.ops.oba.clear() == {'FINISHED'} and not addon.keyframes.keyed_objects(scene), "clearing failed")
+
+    # oba refuses bodies that overlap at the start; the message names them.
+    rigid(cube("Overlap A", 0.5, (0, -1.5, 1)), 'ACTIVE', 'BOX')
+    rigid(cube("Overlap B", 0.5, (0.1, -1.5, 1.1)), 'ACTIVE', 'BOX')
+    try:
+        addon.job.SimulationJob(scene, bpy.context.evaluated_depsgraph_get(), oba, None, out)
+        check(False, "overlapping objects were simulated")
+    except addon.job.JobError as e:
+        print("addon_test: oba refused:", e)
+        check("'Overlap A'" in str(e) and "'Overlap B'" in str(e), f"the error does not name the objects: {e}")
+
+
+def scenario_cancel(addon):
+    fresh_out()
+    scene = build_pile(frame_end=601)
+    blend = os.path.join(out, "before.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    before = fingerprint(scene)
+    job = addon.job.SimulationJob(scene, bpy.context.evaluated_depsgraph_get(), oba)
+    deadline = time.monotonic() + 60
+    while job.run.frames_done < 2 and job.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    check(job.run.frames_done >= 2 and job.poll() is None, f"no progress to cancel ({job.run.frames_done} frames)")
+    print(f"addon_test: cancelling after {job.run.frames_done} of {job.run.frames_total} frames")
+    job.cancel()
+    check(job.run.process.returncode == 130, f"oba exited {job.run.process.returncode}, not 130 (Ctrl-C)")
+    check(not os.path.exists(job.dir), "the temporary folder is left behind")
+    check(fingerprint(scene) == before, "the scene changed")
+    check(not bpy.data.is_dirty, "the .blend is marked as modified")
+    after = os.path.join(out, "after.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=after)
+    bpy.ops.wm.open_mainfile(filepath=after)
+    check(fingerprint(bpy.context.scene) == before, "the saved .blend differs")
+
+
+def scenario_install(_):
+    fresh_out()
+    scene = new_scene(30, 1, 6)
+    bpy.ops.preferences.addon_install(filepath=addon_zip)
+    bpy.ops.preferences.addon_enable(module="oba_blender")
+    installed = os.path.join(bpy.utils.user_resource('SCRIPTS', path="addons"), "oba_blender", "__init__.py")
+    check(os.path.isfile(installed), f"the zip did not install {installed}")
+    check(hasattr(bpy.types, "OBA_PT_panel"), "the panel is not registered")
+    bpy.context.preferences.addons["oba_blender"].preferences.oba_path = oba
+    rigid(cube("Floor", 2, (0, 0, -0.1), scale=(2, 2, 0.1)), 'PASSIVE', 'BOX')
+    rigid(cube("Box", 0.5, (0, 0, 1)), 'ACTIVE', 'BOX')
+    check(bpy.ops.oba.simulate() == {'FINISHED'}, "the installed add-on did not simulate")
+    box = bpy.data.objects["Box"]
+    check(box.animation_data and len(box.animation_data.action.fcurves) == 7, "the box is not keyed")
+
+
+started = time.monotonic()
+addon = None if scenario == "install" else enable_addon()
+globals()["scenario_" + scenario](addon)
+print(f"addon_test: {scenario}: {len(failures)} failures in {time.monotonic() - started:.1f} s")
+sys.exit(1 if failures else 0)
