@@ -14,12 +14,12 @@ bl_info = {
 
 if "properties" in locals():  # Blender's "Reload Scripts"
     import importlib
-    for module in (geometry, shapes, export, runner, keyframes, job, properties, operators, panel):  # noqa: F821
+    for module in (geometry, shapes, export, runner, keyframes, job, properties, operators, panel, import_glb):  # noqa: F821
         importlib.reload(module)
 else:
-    from . import geometry, shapes, export, runner, keyframes, job, properties, operators, panel
+    from . import geometry, shapes, export, runner, keyframes, job, properties, operators, panel, import_glb
 
-_modules = (properties, operators, panel)
+_modules = (properties, operators, panel, import_glb)
 
 
 def register():

@@ -13,6 +13,7 @@ unit_settings.scale_length metres, applied to every length, velocity and
 to gravity.
 """
 import math
+import struct
 
 from . import geometry as g
 from . import shapes
@@ -44,9 +45,9 @@ class Body:
         self.position = None  # user frame (the object's origin), metres
         self.orientation = None  # (w, x, y, z)
         self.parts = []
-        self.friction = obj.rigid_body.friction
-        self.restitution = obj.rigid_body.restitution
-        self.mass = obj.rigid_body.mass
+        self.friction = as_typed(obj.rigid_body.friction)
+        self.restitution = as_typed(obj.rigid_body.restitution)
+        self.mass = as_typed(obj.rigid_body.mass)
         self.velocity = None
         self.angular_velocity = None
         self.keyframes = None  # animated: [(time, position, orientation)]
@@ -113,6 +114,22 @@ class ExportedScene:
                 "gravity": list(self.gravity), "frame_time": self.frame_time, "frames": self.frames,
                 "solver": self.solver, "materials": materials, "shapes": shapes_, "paths": paths,
                 "bodies": bodies}
+
+
+def _float32(v):
+    return struct.unpack("<f", struct.pack("<f", v))[0]
+
+
+def as_typed(v):
+    """The number the user typed for a Blender (float32) property: the
+    shortest decimal with the same float32, so that the scene file says
+    friction 0.3 rather than 0.30000001192092896."""
+    target = _float32(v)
+    for digits in range(1, 10):
+        candidate = float(f"{v:.{digits}g}")
+        if _float32(candidate) == target:
+            return candidate
+    return v
 
 
 def _color(obj):
@@ -194,7 +211,7 @@ def export_scene(scene, depsgraph, settings=None):
     ex.frame_time = world.time_scale / ex.fps
     if scene.use_gravity:
         weight = world.effector_weights.gravity * world.effector_weights.all
-        ex.gravity = g.scale(tuple(float(c) for c in scene.gravity), ex.unit * weight)
+        ex.gravity = g.scale(tuple(as_typed(c) for c in scene.gravity), ex.unit * as_typed(weight))
     ex.solver = dict(settings or {})
     if ex.frames < 1:
         report.errors.append(f"the frame range {ex.frame_start}-{ex.frame_end} has no frame to simulate")
@@ -207,6 +224,10 @@ def export_scene(scene, depsgraph, settings=None):
         _sample_paths(scene, ex)
     finally:
         scene.frame_set(original_frame[0], subframe=original_frame[1])
+    constraints = world.constraints.all_objects if world.constraints is not None else []
+    for obj in constraints:
+        report.unmapped.append((obj.name, "rigid body constraints are not exported"))
+        report.warnings.append(f"'{obj.name}' is not simulated: rigid body constraints are not exported")
     if not ex.bodies:
         report.errors.append("no object of the Rigid Body World can be simulated")
     elif not any(b.kind == "dynamic" for b in ex.bodies):

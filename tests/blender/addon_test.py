@@ -26,6 +26,9 @@ import bpy
 
 scenario, oba, pose_check, out, addon_dir, addon_zip = sys.argv[sys.argv.index("--") + 1:]
 failures = []
+sys.path.insert(0, os.path.join(addon_dir, "examples"))
+import pile  # noqa: E402  (blender/examples/pile.py)
+from pile import cube, rigid  # noqa: E402
 
 
 def check(condition, message):
@@ -51,27 +54,6 @@ def enable_addon():
     return oba_blender
 
 
-def rigid(obj, kind='ACTIVE', shape='BOX', mass=1.0, friction=0.5, restitution=0.0):
-    bpy.context.view_layer.objects.active = obj
-    obj.select_set(True)
-    bpy.ops.rigidbody.object_add()
-    rb = obj.rigid_body
-    rb.type = kind
-    rb.collision_shape = shape
-    rb.mass = mass
-    rb.friction = friction
-    rb.restitution = restitution
-    return obj
-
-
-def cube(name, size, location, scale=(1, 1, 1), rotation=(0, 0, 0)):
-    bpy.ops.mesh.primitive_cube_add(size=size, location=location, rotation=rotation)
-    obj = bpy.context.object
-    obj.name = name
-    obj.scale = scale
-    return obj
-
-
 def new_scene(fps, start, end):
     """An empty scene; the factory settings disable add-ons, so the add-on
     is enabled again (except for the install scenario, which installs it)."""
@@ -85,40 +67,9 @@ def new_scene(fps, start, end):
 
 
 def build_pile(frame_end=41):
-    """The issue's scene: a ground plane (Box shape), twenty boxes and
-    spheres in two layers, a cone with a Convex Hull shape and an L of two
-    boxes under a Compound Parent; 25 fps, frames 1-41."""
-    scene = new_scene(25, 1, frame_end)
-    bpy.ops.mesh.primitive_plane_add(size=8, location=(0, 0, 0))
-    bpy.context.object.name = "Floor"
-    rigid(bpy.context.object, 'PASSIVE', 'BOX', friction=0.6)
-    for i in range(20):
-        ix, iy, layer = i % 5, (i // 5) % 2, i // 10
-        location = (-1.6 + 0.8 * ix + 0.4 * layer, -0.4 + 0.8 * iy + 0.3 * layer, 0.5 + 0.8 * layer + 0.05 * ix)
-        if i % 2 == 0:
-            obj = cube(f"Box{i:02d}", 0.4, location, scale=(1, 1.4, 0.7) if i % 4 == 0 else (1, 1, 1),
-                       rotation=(0.3 * i, 0.2, 0.1 * i))
-            rigid(obj, 'ACTIVE', 'BOX', mass=1 + 0.1 * i, friction=0.4 + 0.01 * i, restitution=0.2)
-        else:
-            bpy.ops.mesh.primitive_uv_sphere_add(radius=0.2, segments=16, ring_count=8, location=location)
-            obj = bpy.context.object
-            obj.name = f"Ball{i:02d}"
-            rigid(obj, 'ACTIVE', 'SPHERE', mass=0.5 + 0.05 * i, friction=0.3, restitution=0.5)
-    bpy.data.objects["Box00"]["oba_velocity"] = (0.5, 0.0, 0.0)
-    # The cone and the L have their centres of mass off their origins; tilted,
-    # they topple, so their keys test the move from centre to origin.
-    bpy.ops.mesh.primitive_cone_add(vertices=12, radius1=0.3, depth=0.5, location=(2.6, 0, 0.6), rotation=(0.7, 0, 0))
-    bpy.context.object.name = "Cone"
-    rigid(bpy.context.object, 'ACTIVE', 'CONVEX_HULL', mass=2.0)
-    parent = cube("L", 0.2, (-2.6, 0, 0.8))
-    rigid(parent, 'ACTIVE', 'COMPOUND', mass=3.0)
-    parent["oba_angular_velocity"] = (0.0, 0.0, 4.0)
-    for name, offset, scale in (("L arm", (0.2, 0, 0), (3, 1, 1)), ("L leg", (0, 0, 0.2), (1, 1, 3))):
-        child = cube(name, 0.2, (-2.6 + offset[0], offset[1], 0.8 + offset[2]), scale=scale)
-        rigid(child, 'ACTIVE', 'BOX')
-        child.parent = parent
-        child.matrix_parent_inverse = parent.matrix_world.inverted()
-    return scene
+    """The issue's scene, the worked example of docs/blender.md."""
+    new_scene(25, 1, frame_end)
+    return pile.build_pile(frame_end)
 
 
 def fingerprint(scene):
@@ -279,6 +230,27 @@ def scenario_paddle(addon):
         check(box.matrix_world.translation.x > paddle.matrix_world.translation.x,
               f"{box.name} is behind the paddle at the end")
 
+    # The run's animation.glb through File > Import > oba animation (.glb), into
+    # a fresh scene at Blender's default 24 fps: it comes in at the run's
+    # 30 fps over frames 0-30, numpy or not.
+    samples = addon.keyframes.read_trajectory(os.path.join(out, "trajectory.csv"))
+    try:
+        import numpy  # noqa: F401  (Blender's glTF importer needs it)
+    except ImportError:
+        print("addon_test: numpy is missing (python3-numpy): the .glb import is not checked")
+        return
+    scene = new_scene(24, 1, 250)
+    result = bpy.ops.oba.import_glb(filepath=os.path.join(out, "animation.glb"))
+    check(result == {'FINISHED'}, f"oba.import_glb returned {result}")
+    check((scene.render.fps, scene.render.fps_base) == (30, 1.0), f"imported at {scene.render.fps} fps")
+    check((scene.frame_start, scene.frame_end) == (0, 30), f"frame range {scene.frame_start}-{scene.frame_end}")
+    for frame in (0, 15, 30):
+        scene.frame_set(frame)
+        for name in ("Box0", "Box2", "Paddle"):
+            x = samples[name][frame][1]
+            error = max(abs(a - b) for a, b in zip(bpy.data.objects[name].matrix_world.translation, x))
+            check(error < 1e-5, f"{name} in the .glb is {error} m from the trajectory at frame {frame}")
+
 
 def l_block(name):
     import bmesh
@@ -387,7 +359,50 @@ def scenario_cancel(addon):
     after = os.path.join(out, "after.blend")
     bpy.ops.wm.save_as_mainfile(filepath=after)
     bpy.ops.wm.open_mainfile(filepath=after)
-    check(fingerprint(bpy.context.scene) == before, "the saved .blend differs")
+    scene = bpy.context.scene
+    check(fingerprint(scene) == before, "the saved .blend differs")
+
+    # The operator's modal method: timer events show the frames in the status
+    # bar, Esc cancels and changes nothing.
+    driver = ModalDriver(addon, scene)
+    deadline = time.monotonic() + 60
+    while driver.operator._job.run.frames_done < 2 and time.monotonic() < deadline:
+        check(driver.modal('TIMER') == {'RUNNING_MODAL'}, "the operator stopped while oba ran")
+        time.sleep(0.05)
+    check(driver.modal('MOUSEMOVE') == {'PASS_THROUGH'}, "the operator swallowed an event it does not use")
+    check(driver.modal('TIMER') == {'RUNNING_MODAL'} and "/600 (Esc cancels)" in (driver.status[-1] or ""),
+          f"the status bar reads {driver.status[-1:]}")
+    check(driver.modal('ESC') == {'CANCELLED'}, "Esc did not cancel")
+    check(driver.status[-1] is None and driver.reports[-1][0] == {'WARNING'}, "the cancel was not reported")
+    check(fingerprint(scene) == before, "the scene changed after Esc")
+    # And to the end: a short range finishes with the keys.
+    scene.frame_end = 11
+    driver = ModalDriver(addon, scene)
+    deadline = time.monotonic() + 60
+    while (result := driver.modal('TIMER')) == {'RUNNING_MODAL'} and time.monotonic() < deadline:
+        time.sleep(0.05)
+    check(result == {'FINISHED'}, f"the operator ended with {result}")
+    check(len(addon.keyframes.keyed_objects(scene)) == 22, "the operator did not key the 22 active objects")
+    print("addon_test: the operator reported", driver.reports[-1])
+
+
+class ModalDriver:
+    """Drives the modal operator's methods as Blender's event loop would,
+    with a stand-in window manager (headless Blender has no window, so no
+    timer): the timer's events, Esc, and what the operator shows."""
+
+    def __init__(self, addon, scene):
+        from types import SimpleNamespace
+        self.status, self.progress, self.reports = [], [], []
+        wm = SimpleNamespace(event_timer_remove=lambda timer: None, progress_end=lambda: None,
+                             progress_update=self.progress.append)
+        self.context = SimpleNamespace(scene=scene, window_manager=wm,
+                                       workspace=SimpleNamespace(status_text_set=self.status.append))
+        cls = addon.operators.OBA_OT_simulate
+        self.operator = SimpleNamespace(_timer=None, report=lambda level, text: self.reports.append((level, text)))
+        self.operator._end = lambda context: cls._end(self.operator, context)
+        self.operator._job = addon.job.SimulationJob(scene, bpy.context.evaluated_depsgraph_get(), oba)
+        self.modal = lambda event_type: cls.modal(self.operator, self.context, SimpleNamespace(type=event_type))
 
 
 def scenario_install(_):
@@ -398,6 +413,7 @@ def scenario_install(_):
     installed = os.path.join(bpy.utils.user_resource('SCRIPTS', path="addons"), "oba_blender", "__init__.py")
     check(os.path.isfile(installed), f"the zip did not install {installed}")
     check(hasattr(bpy.types, "OBA_PT_panel"), "the panel is not registered")
+    check(hasattr(bpy.types, "OBA_OT_import_glb"), "File > Import > oba animation is not registered")
     bpy.context.preferences.addons["oba_blender"].preferences.oba_path = oba
     rigid(cube("Floor", 2, (0, 0, -0.1), scale=(2, 2, 0.1)), 'PASSIVE', 'BOX')
     rigid(cube("Box", 0.5, (0, 0, 1)), 'ACTIVE', 'BOX')

@@ -176,6 +176,43 @@ TEST(GltfRecorder, AnimationSamplesAreTheTrajectory) {
   EXPECT_EQ(model.asset.extras.Get("frames").GetNumberAsInt(), frames);
 }
 
+// An importer plays the file at the right speed only if it can read the
+// rate: a 24 fps run that starts at scene frame 5 (a resumed run) says so in
+// the asset's extras and, identically, in the scene's (which Blender's
+// importer turns into custom properties of its scene), and the key times
+// times that rate are whole frames counted from first_frame.
+TEST(GltfRecorder, CarriesItsFrameRateForImporters) {
+  World world = test::make_test_world();
+  world.settings.frame_time = 1.0 / 24.0;
+  const World start = world;
+  test::move_to_frame(world, start, 5);
+  GltfRecorder recorder(world);
+  for (int f = 6; f <= 12; ++f) {
+    test::move_to_frame(world, start, f);
+    recorder.add_frame(world);
+  }
+  const tinygltf::Model model = parse(recorder.glb());
+  const tinygltf::Value& extras = model.asset.extras;
+  ASSERT_TRUE(extras.IsObject());
+  EXPECT_EQ(extras.Get("frame_rate").GetNumberAsDouble(), 24.0);
+  EXPECT_EQ(extras.Get("frame_time").GetNumberAsDouble(), 1.0 / 24.0);
+  EXPECT_EQ(extras.Get("first_frame").GetNumberAsInt(), 5);
+  EXPECT_EQ(extras.Get("frames").GetNumberAsInt(), 8);
+  ASSERT_EQ(model.scenes.size(), 1u);
+  const tinygltf::Value& scene_extras = model.scenes[0].extras;
+  ASSERT_TRUE(scene_extras.IsObject());
+  for (const std::string key : {"frame_rate", "frame_time", "first_frame", "frames"}) {
+    ASSERT_TRUE(scene_extras.Has(key)) << key;
+    EXPECT_EQ(scene_extras.Get(key).GetNumberAsDouble(), extras.Get(key).GetNumberAsDouble()) << key;
+  }
+  ASSERT_EQ(model.animations.size(), 1u);
+  const std::vector<float> times = floats(model, model.animations[0].samplers[0].input, 1);
+  ASSERT_EQ(times.size(), 8u);
+  for (size_t k = 0; k < times.size(); ++k) {
+    EXPECT_NEAR(times[k] * extras.Get("frame_rate").GetNumberAsDouble(), 5.0 + static_cast<double>(k), 1e-5);
+  }
+}
+
 TEST(GltfRecorder, WritesTheFileAtomically) {
   const std::filesystem::path dir = test::fresh_dir("gltf_write");
   const World world = test::make_test_world();
