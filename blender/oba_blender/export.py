@@ -148,7 +148,9 @@ def _user_frame(m, unit):
     scale) from its world matrix rows, in metres."""
     position = (m[0][3] * unit, m[1][3] * unit, m[2][3] * unit)
     cols = [(m[0][k], m[1][k], m[2][k]) for k in range(3)]
-    axes = [g.scale(c, 1.0 / g.norm(c)) if g.norm(c) > 0.0 else c for c in cols]
+    if min(g.norm(c) for c in cols[:2]) == 0.0:
+        raise shapes.Unmappable("its scale is zero along an axis")
+    axes = [g.scale(c, 1.0 / g.norm(c)) for c in cols]
     # Gram-Schmidt: Blender's float32 matrices are orthogonal only to 1e-7.
     x = axes[0]
     y = g.sub(axes[1], g.scale(x, g.dot(x, axes[1])))
@@ -302,7 +304,11 @@ def _sample_paths(scene, ex):
         scene.frame_set(frame)
         time = (frame - ex.frame_start) * ex.frame_time
         for b in animated:
-            position, orientation = _user_frame(_matrix(scene.objects[b.name].matrix_world), ex.unit)
+            try:
+                position, orientation = _user_frame(_matrix(scene.objects[b.name].matrix_world), ex.unit)
+            except shapes.Unmappable as e:
+                ex.report.errors.append(f"'{b.name}' at frame {frame}: {e}")
+                return
             if b.keyframes and sum(p * q for p, q in zip(orientation, b.keyframes[-1][2])) < 0.0:
                 orientation = tuple(-c for c in orientation)  # the same rotation, the short way round
             b.keyframes.append((time, position, orientation))

@@ -33,6 +33,7 @@ class SimulationJob:
         self.dir = os.path.abspath(out_dir) if out_dir else tempfile.mkdtemp(prefix="oba-blender-")
         self.run = None
         self.keyed = 0
+        self.missing = []  # objects deleted or renamed while oba ran
         self.exported = export.export_scene(scene, depsgraph, settings)
         self.report = self.exported.report
         if self.report.errors:
@@ -77,7 +78,7 @@ class SimulationJob:
             last = min(len(s) for s in samples.values()) - 1
             if last != self.exported.frames:
                 raise JobError(f"oba's trajectory ends at frame {last}, not {self.exported.frames}")
-            self.keyed = keyframes.apply_trajectory(self.scene, self.exported, samples)
+            self.keyed, self.missing = keyframes.apply_trajectory(self.scene, self.exported, samples)
             return self.keyed
         finally:
             self.close()

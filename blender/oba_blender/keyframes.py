@@ -74,13 +74,17 @@ def _replace_curves(obj, values_by_channel, first_frame):
 
 def apply_trajectory(scene, exported, samples):
     """Keys every dynamic body of `exported` (an ExportedScene) from
-    `samples` (read_trajectory). Returns the number of objects keyed."""
-    keyed = 0
+    `samples` (read_trajectory). Returns the objects keyed and the names of
+    those no longer in the scene (deleted or renamed while oba ran)."""
+    keyed, missing = 0, []
     unit = exported.unit
     for body in exported.bodies:
         if body.kind != "dynamic":
             continue
-        obj = scene.objects[body.name]
+        obj = scene.objects.get(body.name)
+        if obj is None:
+            missing.append(body.name)
+            continue
         track = samples[body.name]
         _, x0, q0 = track[0]
         # c, the centre of mass in the user frame: x0 = position + R(q0) c.
@@ -108,7 +112,7 @@ def apply_trajectory(scene, exported, samples):
         if WORLD_WAS_ENABLED not in scene:
             scene[WORLD_WAS_ENABLED] = world.enabled
         world.enabled = False
-    return keyed
+    return keyed, missing
 
 
 def keyed_objects(scene):

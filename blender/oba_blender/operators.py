@@ -13,11 +13,18 @@ def report_lines(operator, report):
         operator.report({level}, message)
 
 
+def report_done(operator, job):
+    for name in job.missing:
+        operator.report({'WARNING'}, f"oba: '{name}' is gone from the scene: not keyed")
+    operator.report({'INFO'}, f"oba: {job.keyed} objects keyed on frames "
+                              f"{job.exported.frame_start}-{job.exported.frame_end}")
+
+
 class OBA_OT_simulate(bpy.types.Operator):
     """Simulate the Rigid Body World's objects with oba and key them on every frame of the range"""
     bl_idname = "oba.simulate"
     bl_label = "Simulate with oba"
-    bl_options = {'REGISTER'}
+    bl_options = {'REGISTER', 'UNDO'}  # the keys are one undo step; a cancelled run leaves none
 
     _timer = None
     _job = None
@@ -37,11 +44,11 @@ class OBA_OT_simulate(bpy.types.Operator):
         try:
             job = self._start(context)
             report_lines(self, job.report)
-            keyed = job.run_to_end()
+            job.run_to_end()
         except (job_module.JobError, runner.ObaError) as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
-        self.report({'INFO'}, f"oba: {keyed} objects keyed")
+        report_done(self, job)
         return {'FINISHED'}
 
     def invoke(self, context, event):
@@ -80,12 +87,11 @@ class OBA_OT_simulate(bpy.types.Operator):
             return {'RUNNING_MODAL'}
         self._end(context)
         try:
-            keyed = self._job.finish()
+            self._job.finish()
         except job_module.JobError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
-        self.report({'INFO'}, f"oba: {keyed} objects keyed on frames "
-                              f"{self._job.exported.frame_start}-{self._job.exported.frame_end}")
+        report_done(self, self._job)
         return {'FINISHED'}
 
 

@@ -184,7 +184,7 @@ def scenario_pile(addon):
     judge_poses(scene, ex)
 
     # A second import replaces the keys.
-    addon.keyframes.apply_trajectory(scene, ex, samples)
+    check(addon.keyframes.apply_trajectory(scene, ex, samples) == (22, []), "the second import did not key 22")
     check_keys(scene, ex)
     check(len(bpy.data.actions) == 22, f"{len(bpy.data.actions)} actions after a second import, expected 22")
     # Clearing removes them and puts each object back at its start.
@@ -375,14 +375,18 @@ def scenario_cancel(addon):
     check(driver.modal('ESC') == {'CANCELLED'}, "Esc did not cancel")
     check(driver.status[-1] is None and driver.reports[-1][0] == {'WARNING'}, "the cancel was not reported")
     check(fingerprint(scene) == before, "the scene changed after Esc")
-    # And to the end: a short range finishes with the keys.
+    # And to the end: a short range finishes with the keys, on the objects
+    # still there (one is deleted while oba runs: the interface is live).
     scene.frame_end = 11
     driver = ModalDriver(addon, scene)
+    bpy.data.objects.remove(bpy.data.objects["Ball01"])
     deadline = time.monotonic() + 60
     while (result := driver.modal('TIMER')) == {'RUNNING_MODAL'} and time.monotonic() < deadline:
         time.sleep(0.05)
     check(result == {'FINISHED'}, f"the operator ended with {result}")
-    check(len(addon.keyframes.keyed_objects(scene)) == 22, "the operator did not key the 22 active objects")
+    check(len(addon.keyframes.keyed_objects(scene)) == 21, "the operator did not key the 21 active objects left")
+    check(({'WARNING'}, "oba: 'Ball01' is gone from the scene: not keyed") in driver.reports,
+          f"the deleted object is not reported: {driver.reports}")
     print("addon_test: the operator reported", driver.reports[-1])
 
 
