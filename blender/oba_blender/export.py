@@ -300,12 +300,13 @@ def _sample_paths(scene, ex):
         return
     for b in animated:
         b.keyframes = []
+    objects = {o.name: o for o in rigid_body_objects(scene)}  # also those outside the view layer
     for frame in range(ex.frame_start, ex.frame_end + 1):
         scene.frame_set(frame)
         time = (frame - ex.frame_start) * ex.frame_time
         for b in animated:
             try:
-                position, orientation = _user_frame(_matrix(scene.objects[b.name].matrix_world), ex.unit)
+                position, orientation = _user_frame(_matrix(objects[b.name].matrix_world), ex.unit)
             except shapes.Unmappable as e:
                 ex.report.errors.append(f"'{b.name}' at frame {frame}: {e}")
                 return

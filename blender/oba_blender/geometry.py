@@ -150,10 +150,10 @@ def face_normal(corners):
 
 
 def is_convex(points, faces, relative=1e-5):
-    """Whether a closed polyhedral part is convex: every point lies behind
-    the plane of every face (outward normals, as Blender's are), within
-    `relative` of the part's extent. `faces` are lists of indices into
-    `points`."""
+    """Whether a polyhedral part is convex: the plane of every face has all
+    the points on one side, within `relative` of the part's extent. Which
+    side does not matter, so flipped normals do not make a cube concave.
+    `faces` are lists of indices into `points`."""
     tolerance = relative * extent(points)
     for face in faces:
         corners = [points[i] for i in face]
@@ -163,6 +163,7 @@ def is_convex(points, faces, relative=1e-5):
             continue
         n = scale(n, 1.0 / length)
         origin = corners[0]
-        if any(dot(n, sub(p, origin)) > tolerance for p in points):
+        distances = [dot(n, sub(p, origin)) for p in points]
+        if max(distances) > tolerance and min(distances) < -tolerance:
             return False
     return True

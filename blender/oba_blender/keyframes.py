@@ -81,7 +81,7 @@ def apply_trajectory(scene, exported, samples):
     for body in exported.bodies:
         if body.kind != "dynamic":
             continue
-        obj = scene.objects.get(body.name)
+        obj = bpy.data.objects.get(body.name)
         if obj is None:
             missing.append(body.name)
             continue

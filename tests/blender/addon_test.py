@@ -187,6 +187,11 @@ def scenario_pile(addon):
     check(addon.keyframes.apply_trajectory(scene, ex, samples) == (22, []), "the second import did not key 22")
     check_keys(scene, ex)
     check(len(bpy.data.actions) == 22, f"{len(bpy.data.actions)} actions after a second import, expected 22")
+    # A second run starts from the keyed first frame and replaces the keys.
+    job, keyed = run_job(addon, scene)
+    check(keyed == 22 and len(bpy.data.actions) == 22, f"a second run keyed {keyed}, {len(bpy.data.actions)} actions")
+    check_keys(scene, job.exported)
+    judge_poses(scene, job.exported, "poses-second-run.csv")
     # Clearing removes them and puts each object back at its start.
     cleared = addon.keyframes.clear_keyframes(scene)
     check(cleared == 22, f"{cleared} objects cleared")
@@ -279,6 +284,7 @@ def two_cubes(name):
     bm = bmesh.new()
     for x in (-0.3, 0.3):
         bmesh.ops.create_cube(bm, size=0.3, matrix=Matrix.Translation((x, 0, 0)))
+    bmesh.ops.reverse_faces(bm, faces=bm.faces)  # inward normals: still convex
     bm.to_mesh(mesh)
     bm.free()
     obj = bpy.data.objects.new(name, mesh)

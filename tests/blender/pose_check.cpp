@@ -18,7 +18,6 @@
 // not, 2 on bad input.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -45,7 +44,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   for (size_t i = 0; i < args.size(); ++i) {
     if ((args[i] == "--overlap-tolerance" || args[i] == "--pose-tolerance") && i + 1 < args.size()) {
-      (args[i] == "--overlap-tolerance" ? overlap_tolerance : pose_tolerance) = std::atof(args[i + 1].c_str());
+      Result<double> value = csv::parse_number(args[i + 1]);
+      if (!value.ok() || !(value.value() >= 0.0)) return usage(args[i] + " needs a number >= 0, got " + args[i + 1]);
+      (args[i] == "--overlap-tolerance" ? overlap_tolerance : pose_tolerance) = value.value();
       ++i;
     } else {
       files.push_back(args[i]);
@@ -89,7 +90,9 @@ int main(int argc, char** argv) {
     }
     const Quat q = Quat(v[3], v[4], v[5], v[6]).normalized();
     const Vec3 com = world.shape_of(world.bodies[body->second]).center_of_mass();
-    frames[std::atoi(record.fields[0].c_str())][body->second] = Pose{Vec3(v[0], v[1], v[2]) + q * com, q};
+    Result<double> frame = csv::parse_number(record.fields[0]);
+    if (!frame.ok() || frame.value() != std::floor(frame.value())) return usage(where + ": the frame must be an integer");
+    frames[static_cast<int>(frame.value())][body->second] = Pose{Vec3(v[0], v[1], v[2]) + q * com, q};
   }
   if (frames.empty()) return usage(files[2] + ": no poses");
 
