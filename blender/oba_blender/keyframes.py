@@ -56,6 +56,11 @@ def _replace_curves(obj, values_by_channel, first_frame):
         obj.animation_data.action = bpy.data.actions.new(f"{obj.name}Action")
         obj[ACTION_CREATED] = True
     action = obj.animation_data.action
+    if action.users > 1:
+        # Shared with other objects (linked duplicates): keying it would move
+        # them all, so this object gets its own copy.
+        action = action.copy()
+        obj.animation_data.action = action
     for path, _ in CHANNELS:
         for fc in [fc for fc in action.fcurves if fc.data_path == path]:
             action.fcurves.remove(fc)

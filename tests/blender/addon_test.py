@@ -311,6 +311,13 @@ def scenario_report(addon):
     bpy.context.object.name = "Tube"
     rigid(bpy.context.object, 'ACTIVE', 'CYLINDER')
 
+    # The L block and the tube share one action (as linked duplicates do),
+    # keyed on something else: each must get keys of its own.
+    shared = bpy.data.actions.new("shared")
+    shared.fcurves.new("color", index=0).keyframe_points.insert(1, 0.5)
+    for name in ("L block", "Tube"):
+        bpy.data.objects[name].animation_data_create().action = shared
+
     ex = addon.export.export_scene(scene, bpy.context.evaluated_depsgraph_get())
     for level, message in ex.report.lines():
         print(f"addon_test: report {level}: {message}")
@@ -332,6 +339,12 @@ def scenario_report(addon):
     check(addon.keyframes.keyed_objects(scene) and bpy.data.objects["L block"].get("oba_keyed"),
           "the operator keyed nothing")
     check(not bpy.data.objects["Empty mesh"].get("oba_keyed"), "the unmapped object was keyed")
+    actions = [bpy.data.objects[name].animation_data.action for name in ("L block", "Tube")]
+    check(actions[0] != actions[1], "the L block and the tube still share their action")
+    check(all(a.fcurves.find("color", index=0) for a in actions), "the shared action's own curve is lost")
+    scene.frame_set(11)
+    check(bpy.data.objects["L block"].matrix_world.translation.x < -0.5 < bpy.data.objects["Tube"].matrix_world.translation.x,
+          "the L block and the tube are not where their own keys put them")
     check(bpy.ops.oba.clear() == {'FINISHED'} and not addon.keyframes.keyed_objects(scene), "clearing failed")
 
     # oba refuses bodies that overlap at the start; the message names them.
