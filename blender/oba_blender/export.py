@@ -201,9 +201,12 @@ def rigid_body_objects(scene):
     return sorted((o for o in world.collection.all_objects if o.rigid_body is not None), key=lambda o: o.name)
 
 
-def export_scene(scene, depsgraph, settings=None):
+def export_scene(scene, depsgraph, settings=None, bullet_friction=True):
     """Reads the scene's rigid bodies (see the module's comment). `settings`
-    is a dict of oba solver keys for the scene's "solver" object."""
+    is a dict of oba solver keys for the scene's "solver" object. With
+    `bullet_friction`, each friction is squared: oba combines two by the
+    geometric mean, so a pair then gets the product of the two objects'
+    values, as Blender's Bullet combines them."""
     ex = ExportedScene(scene)
     report = ex.report
     world = scene.rigidbody_world
@@ -222,7 +225,7 @@ def export_scene(scene, depsgraph, settings=None):
     original_frame = scene.frame_current, scene.frame_subframe
     try:
         scene.frame_set(ex.frame_start)
-        _read_bodies(scene, depsgraph, ex)
+        _read_bodies(scene, depsgraph, ex, bullet_friction)
         _sample_paths(scene, ex)
     finally:
         scene.frame_set(original_frame[0], subframe=original_frame[1])
@@ -237,7 +240,7 @@ def export_scene(scene, depsgraph, settings=None):
     return ex
 
 
-def _read_bodies(scene, depsgraph, ex):
+def _read_bodies(scene, depsgraph, ex, bullet_friction):
     report = ex.report
     for obj in rigid_body_objects(scene):
         if shapes.is_compound_child(obj):
@@ -249,6 +252,8 @@ def _read_bodies(scene, depsgraph, ex):
             report.unmapped.append((obj.name, str(e)))
             report.warnings.append(f"'{obj.name}' is not simulated: {e}")
             continue
+        if bullet_friction:
+            body.friction = float(f"{body.friction * body.friction:.15g}")
         report.notes.extend(f"'{obj.name}' {n}" for n in notes)
         report.warnings.extend(f"'{obj.name}': {w}" for w in warnings)
         ex.bodies.append(body)

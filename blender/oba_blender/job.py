@@ -16,15 +16,18 @@ class JobError(Exception):
     """The job stopped; the message says why (oba's messages included)."""
 
 
-def solver_settings(props):
-    """The scene's oba settings (properties.ObaSceneSettings) as scene keys."""
-    return {"hybrid": {"c_max": props.c_max, "v_min": props.v_min},
-            "restitution_threshold": props.restitution_threshold}
+def scene_options(props):
+    """The scene's oba settings (properties.ObaSceneSettings) as the
+    keyword arguments of SimulationJob."""
+    return {"settings": {"hybrid": {"c_max": props.c_max, "v_min": props.v_min},
+                         "restitution_threshold": props.restitution_threshold},
+            "bullet_friction": props.bullet_friction}
 
 
 class SimulationJob:
-    def __init__(self, scene, depsgraph, oba, settings=None, out_dir=""):
-        """Exports `scene`, asks oba for the volumes and starts the run.
+    def __init__(self, scene, depsgraph, oba, settings=None, out_dir="", bullet_friction=True):
+        """Exports `scene` (export.export_scene says what `settings` and
+        `bullet_friction` do), asks oba for the volumes and starts the run.
         `out_dir` keeps oba's files (scene.json, trajectory.csv,
         animation.glb, stats.csv) there; empty: a temporary folder, removed
         when the job ends. Raises JobError when there is nothing to run."""
@@ -34,7 +37,7 @@ class SimulationJob:
         self.run = None
         self.keyed = 0
         self.missing = []  # objects deleted or renamed while oba ran
-        self.exported = export.export_scene(scene, depsgraph, settings)
+        self.exported = export.export_scene(scene, depsgraph, settings, bullet_friction)
         self.report = self.exported.report
         if self.report.errors:
             self.close()

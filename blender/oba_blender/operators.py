@@ -35,9 +35,10 @@ class OBA_OT_simulate(bpy.types.Operator):
 
     def _start(self, context):
         oba = runner.find_oba(bpy.path.abspath(properties.oba_path(context)))
-        settings = job_module.solver_settings(context.scene.oba)
-        out_dir = bpy.path.abspath(context.scene.oba.output_dir) if context.scene.oba.output_dir else ""
-        return job_module.SimulationJob(context.scene, context.evaluated_depsgraph_get(), oba, settings, out_dir)
+        props = context.scene.oba
+        out_dir = bpy.path.abspath(props.output_dir) if props.output_dir else ""
+        return job_module.SimulationJob(context.scene, context.evaluated_depsgraph_get(), oba, out_dir=out_dir,
+                                        **job_module.scene_options(props))
 
     def execute(self, context):
         # Without a window (a script, blender -b): the whole job at once.

@@ -25,6 +25,7 @@ class OBA_PT_panel(bpy.types.Panel):
         col.prop(settings, "c_max")
         col.prop(settings, "v_min")
         col.prop(settings, "restitution_threshold")
+        layout.prop(settings, "bullet_friction")
         layout.prop(settings, "output_dir")
         layout.operator("oba.simulate", icon='PHYSICS')
         row = layout.row()

@@ -26,6 +26,10 @@ class ObaSceneSettings(bpy.types.PropertyGroup):
     restitution_threshold: bpy.props.FloatProperty(
         name="Bounce threshold", default=1.0, min=0.0, unit='VELOCITY',
         description="Contacts approaching slower than this do not bounce, so that resting bodies do not hop (m/s)")
+    bullet_friction: bpy.props.BoolProperty(
+        name="Friction as in Blender", default=True,
+        description="A pair of objects slides with the product of their frictions, as in Blender's own simulation "
+                    "(oba's rule alone, the geometric mean, makes friction 0.5 on 0.5 twice as strong)")
     output_dir: bpy.props.StringProperty(
         name="Keep files in", subtype='DIR_PATH', default="",
         description="Folder for oba's scene.json, trajectory.csv, animation.glb and stats.csv; "

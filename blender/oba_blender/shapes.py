@@ -25,6 +25,8 @@ ROUND_SIDES = 32
 # A flat mesh or box (a ground plane) gets this fraction of its extent as a
 # thickness, behind its faces, so that it has a volume.
 FLAT_THICKNESS = 0.01
+# The most points oba's loader takes for one hull (docs/scene-format.md).
+MAX_HULL_POINTS = 20000
 
 
 class Unmappable(Exception):
@@ -176,14 +178,16 @@ def _hull_part(points, faces, notes, what):
         thickness = FLAT_THICKNESS * g.extent(points)
         notes.append(f"{what} is flat: given a thickness of {thickness:.3g} m behind its faces")
         points = points + [g.sub(p, g.scale(normal, thickness)) for p in points]
-    if len(points) > 20000:
+    if len(points) > MAX_HULL_POINTS:
         points = _hull_vertices(points)
+        if len(points) > MAX_HULL_POINTS:
+            raise Unmappable(f"{what} has a hull of {len(points)} vertices, and oba takes at most "
+                             f"{MAX_HULL_POINTS}: decimate it (Decimate modifier, Source: Final)")
     return {"type": "hull", "points": [list(p) for p in points]}
 
 
 def _hull_vertices(points):
-    """The vertices of the points' convex hull (oba takes at most 20000
-    points per hull), by bmesh."""
+    """The vertices of the points' convex hull, by bmesh."""
     import bmesh
     bm = bmesh.new()
     try:

@@ -160,6 +160,10 @@ def scenario_pile(addon):
           f"frame_time {exported_json['frame_time']}, frames {exported_json['frames']}: not the scene's 25 fps, 1-41")
     check(scene.render.fps == 25, "the scene's frame rate changed")
     shapes = {s["name"]: s for s in exported_json["shapes"]}
+    materials = {m["name"]: m for m in exported_json["materials"]}
+    floor = next(b for b in exported_json["bodies"] if b["name"] == "Floor")
+    check(materials[floor["material"]]["friction"] == 0.36,
+          f"the floor's friction 0.6 is {materials[floor['material']]['friction']} in oba, not 0.6^2 (Bullet's product)")
     check(shapes["shape:Cone"]["type"] == "hull", "the cone is not a hull")
     check(shapes["shape:L"]["type"] == "compound" and len(shapes["shape:L"]["parts"]) == 2,
           "the compound is not two parts")
@@ -307,6 +311,9 @@ def scenario_report(addon):
     scene.collection.objects.link(empty)
     empty.location = (0, 1.5, 1)
     rigid(empty, 'ACTIVE', 'CONVEX_HULL')
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.3, segments=180, ring_count=120, location=(-1, 1, 1))
+    bpy.context.object.name = "Fine ball"  # 21,422 vertices, all on its hull
+    rigid(bpy.context.object, 'ACTIVE', 'CONVEX_HULL')
     bpy.ops.mesh.primitive_cylinder_add(radius=0.2, depth=0.5, location=(1, -1, 0.5))
     bpy.context.object.name = "Tube"
     rigid(bpy.context.object, 'ACTIVE', 'CYLINDER')
@@ -318,13 +325,16 @@ def scenario_report(addon):
     for name in ("L block", "Tube"):
         bpy.data.objects[name].animation_data_create().action = shared
 
-    ex = addon.export.export_scene(scene, bpy.context.evaluated_depsgraph_get())
+    ex = addon.export.export_scene(scene, bpy.context.evaluated_depsgraph_get(), bullet_friction=False)
     for level, message in ex.report.lines():
         print(f"addon_test: report {level}: {message}")
     check(any("'L block'" in w and "not convex" in w for w in ex.report.warnings),
           f"the non-convex L block is not reported: {ex.report.warnings}")
     check(not any("'Two cubes'" in w for w in ex.report.warnings), "the convex parts of 'Two cubes' are reported")
-    check([name for name, _ in ex.report.unmapped] == ["Empty mesh"], f"unmapped: {ex.report.unmapped}")
+    check([name for name, _ in ex.report.unmapped] == ["Empty mesh", "Fine ball"], f"unmapped: {ex.report.unmapped}")
+    check("oba takes at most 20000" in dict(ex.report.unmapped)["Fine ball"], "the hull's size is not the reason")
+    check(ex.body("L block").friction == 0.5, "without bullet_friction the friction is not Blender's value")
+    bpy.data.objects.remove(bpy.data.objects["Fine ball"])  # slow to export, and checked
     check(any("'Empty mesh' is not simulated" in w for w in ex.report.warnings), "the unmapped object is not listed")
     check(any("'Tube'" in n and "prism" in n for n in ex.report.notes), "the cylinder's approximation is not noted")
     shapes = {s["name"]: s for s in ex.to_json()["shapes"]}
