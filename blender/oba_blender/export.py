@@ -277,9 +277,10 @@ def _read_body(obj, depsgraph, ex, notes, warnings):
             if child.rigid_body.collision_shape == 'COMPOUND':
                 raise shapes.Unmappable(f"its child '{child.name}' is a Compound Parent itself")
             to_user = _to_user(body.position, body.orientation, _matrix(child.matrix_world), ex.unit)
-            child_notes = []
-            body.parts += shapes.object_parts(child, to_user, depsgraph, child_notes, warnings)
+            child_notes, child_warnings = [], []
+            body.parts += shapes.object_parts(child, to_user, depsgraph, child_notes, child_warnings)
             notes.extend(f"(child '{child.name}') {n}" for n in child_notes)
+            warnings.extend(f"child '{child.name}': {w}" for w in child_warnings)
     else:
         to_user = _to_user(body.position, body.orientation, m, ex.unit)
         body.parts = shapes.object_parts(obj, to_user, depsgraph, notes, warnings)
