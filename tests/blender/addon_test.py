@@ -440,7 +440,7 @@ class ModalDriver:
 
 def scenario_install(_):
     fresh_out()
-    scene = new_scene(30, 1, 6)
+    new_scene(30, 1, 6)
     bpy.ops.preferences.addon_install(filepath=addon_zip)
     bpy.ops.preferences.addon_enable(module="oba_blender")
     installed = os.path.join(bpy.utils.user_resource('SCRIPTS', path="addons"), "oba_blender", "__init__.py")
