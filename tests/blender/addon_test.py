@@ -318,6 +318,13 @@ def scenario_report(addon):
     bpy.context.object.name = "Tube"
     rigid(bpy.context.object, 'ACTIVE', 'CYLINDER')
 
+    hinge = bpy.data.objects.new("Hinge", None)  # a rigid body constraint: not exported
+    scene.collection.objects.link(hinge)
+    bpy.context.view_layer.objects.active = hinge
+    bpy.ops.rigidbody.constraint_add(type='HINGE')
+    hinge.rigid_body_constraint.object1 = bpy.data.objects["Tube"]
+    hinge.rigid_body_constraint.object2 = bpy.data.objects["Floor"]
+
     # The L block and the tube share one action (as linked duplicates do),
     # keyed on something else: each must get keys of its own.
     shared = bpy.data.actions.new("shared")
@@ -331,7 +338,8 @@ def scenario_report(addon):
     check(any("'L block'" in w and "not convex" in w for w in ex.report.warnings),
           f"the non-convex L block is not reported: {ex.report.warnings}")
     check(not any("'Two cubes'" in w for w in ex.report.warnings), "the convex parts of 'Two cubes' are reported")
-    check([name for name, _ in ex.report.unmapped] == ["Empty mesh", "Fine ball"], f"unmapped: {ex.report.unmapped}")
+    check([name for name, _ in ex.report.unmapped] == ["Empty mesh", "Fine ball", "Hinge"],
+          f"unmapped: {ex.report.unmapped}")
     check("oba takes at most 20000" in dict(ex.report.unmapped)["Fine ball"], "the hull's size is not the reason")
     check(ex.body("L block").friction == 0.5, "without bullet_friction the friction is not Blender's value")
     bpy.data.objects.remove(bpy.data.objects["Fine ball"])  # slow to export, and checked
