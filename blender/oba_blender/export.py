@@ -66,6 +66,7 @@ class ExportedScene:
         self.frame_time = 1.0 / self.fps
         self.gravity = (0.0, 0.0, 0.0)
         self.solver = {}
+        self.joints = []  # (body name, body name, point in metres)
 
     @property
     def frames(self):
@@ -113,7 +114,8 @@ class ExportedScene:
         return {"name": self.scene_name, "description": "exported from Blender by the oba add-on",
                 "gravity": list(self.gravity), "frame_time": self.frame_time, "frames": self.frames,
                 "solver": self.solver, "materials": materials, "shapes": shapes_, "paths": paths,
-                "bodies": bodies}
+                "bodies": bodies,
+                "joints": [{"bodies": [a, b], "point": list(p)} for a, b, p in self.joints]}
 
 
 def _float32(v):
@@ -229,10 +231,7 @@ def export_scene(scene, depsgraph, settings=None, bullet_friction=True):
         _sample_paths(scene, ex)
     finally:
         scene.frame_set(original_frame[0], subframe=original_frame[1])
-    constraints = world.constraints.all_objects if world.constraints is not None else []
-    for obj in constraints:
-        report.unmapped.append((obj.name, "rigid body constraints are not exported"))
-        report.warnings.append(f"'{obj.name}' is not simulated: rigid body constraints are not exported")
+    _read_joints(world, ex)
     if not ex.bodies:
         report.errors.append("no object of the Rigid Body World can be simulated")
     elif not any(b.kind == "dynamic" for b in ex.bodies):
@@ -295,6 +294,37 @@ def _read_body(obj, depsgraph, ex, notes, warnings):
         notes.append(f"has bounciness {body.restitution:g}: oba takes at most 1")
         body.restitution = 1.0
     return body
+
+
+def _read_joints(world, ex):
+    """Point constraints become oba's joints (docs/scene-format.md), which
+    hold a common point of two bodies together; the other kinds of
+    constraint have no oba counterpart and are listed."""
+    if world.constraints is None:
+        return
+    kinds = {b.name: b.kind for b in ex.bodies}
+    for obj in sorted(world.constraints.all_objects, key=lambda o: o.name):
+        c = obj.rigid_body_constraint
+        if c is None:
+            continue
+        if not c.enabled:
+            reason = "it is disabled"
+        elif c.type != 'POINT':
+            reason = f"oba's joints are Point constraints only, not {c.type.title()}"
+        elif c.object1 is None or c.object2 is None or c.object1 == c.object2:
+            reason = "it does not link two objects"
+        elif c.object1.name not in kinds or c.object2.name not in kinds:
+            reason = "it links an object that is not simulated"
+        elif "dynamic" not in (kinds[c.object1.name], kinds[c.object2.name]):
+            reason = "neither of its objects is Active"
+        else:
+            if c.use_breaking:
+                ex.report.notes.append(f"'{obj.name}': oba's joints do not break")
+            point = g.scale(tuple(float(v) for v in obj.matrix_world.translation), ex.unit)
+            ex.joints.append((c.object1.name, c.object2.name, point))
+            continue
+        ex.report.unmapped.append((obj.name, reason))
+        ex.report.warnings.append(f"'{obj.name}' is not simulated: {reason}")
 
 
 def _sample_paths(scene, ex):

@@ -318,7 +318,18 @@ def scenario_report(addon):
     bpy.context.object.name = "Tube"
     rigid(bpy.context.object, 'ACTIVE', 'CYLINDER')
 
-    hinge = bpy.data.objects.new("Hinge", None)  # a rigid body constraint: not exported
+    # A pendulum: a box hanging from a static anchor by a Point constraint
+    # (oba's joint), and a Hinge constraint, which oba has not.
+    rigid(cube("Anchor", 0.2, (2, 0, 2.2)), 'PASSIVE', 'BOX')
+    rigid(cube("Pendulum", 0.2, (2.6, 0, 2.0), scale=(5, 1, 1)), 'ACTIVE', 'BOX')
+    pivot = bpy.data.objects.new("Pivot", None)
+    scene.collection.objects.link(pivot)
+    pivot.location = (2, 0, 2)
+    bpy.context.view_layer.objects.active = pivot
+    bpy.ops.rigidbody.constraint_add(type='POINT')
+    pivot.rigid_body_constraint.object1 = bpy.data.objects["Anchor"]
+    pivot.rigid_body_constraint.object2 = bpy.data.objects["Pendulum"]
+    hinge = bpy.data.objects.new("Hinge", None)
     scene.collection.objects.link(hinge)
     bpy.context.view_layer.objects.active = hinge
     bpy.ops.rigidbody.constraint_add(type='HINGE')
@@ -340,6 +351,8 @@ def scenario_report(addon):
     check(not any("'Two cubes'" in w for w in ex.report.warnings), "the convex parts of 'Two cubes' are reported")
     check([name for name, _ in ex.report.unmapped] == ["Empty mesh", "Fine ball", "Hinge"],
           f"unmapped: {ex.report.unmapped}")
+    check(ex.to_json()["joints"] == [{"bodies": ["Anchor", "Pendulum"], "point": [2.0, 0.0, 2.0]}],
+          f"the Point constraint is not the joint: {ex.to_json()['joints']}")
     check("oba takes at most 20000" in dict(ex.report.unmapped)["Fine ball"], "the hull's size is not the reason")
     check(ex.body("L block").friction == 0.5, "without bullet_friction the friction is not Blender's value")
     bpy.data.objects.remove(bpy.data.objects["Fine ball"])  # slow to export, and checked
@@ -360,7 +373,14 @@ def scenario_report(addon):
     actions = [bpy.data.objects[name].animation_data.action for name in ("L block", "Tube")]
     check(actions[0] != actions[1], "the L block and the tube still share their action")
     check(all(a.fcurves.find("color", index=0) for a in actions), "the shared action's own curve is lost")
+    # The pendulum swings about the pivot: the end at the pivot stays there.
+    pendulum = bpy.data.objects["Pendulum"]
+    scene.frame_set(1)
+    end = pendulum.matrix_world.inverted() @ pivot.matrix_world.translation
     scene.frame_set(11)
+    check(pendulum.matrix_world.translation.z < 1.9, "the pendulum did not swing down")
+    drift = ((pendulum.matrix_world @ end) - pivot.matrix_world.translation).length
+    check(drift < 1e-3, f"the pendulum's end is {drift} m from the pivot at frame 11")
     check(bpy.data.objects["L block"].matrix_world.translation.x < -0.5 < bpy.data.objects["Tube"].matrix_world.translation.x,
           "the L block and the tube are not where their own keys put them")
     check(bpy.ops.oba.clear() == {'FINISHED'} and not addon.keyframes.keyed_objects(scene), "clearing failed")
