@@ -28,10 +28,11 @@ class OBA_OT_simulate(bpy.types.Operator):
 
     _timer = None
     _job = None
+    busy = False  # one run at a time: the button is greyed out while oba runs
 
     @classmethod
     def poll(cls, context):
-        return context.scene is not None and context.scene.rigidbody_world is not None
+        return not cls.busy and context.scene is not None and context.scene.rigidbody_world is not None
 
     def _start(self, context):
         oba = runner.find_oba(bpy.path.abspath(properties.oba_path(context)))
@@ -59,6 +60,7 @@ class OBA_OT_simulate(bpy.types.Operator):
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
         report_lines(self, self._job.report)
+        OBA_OT_simulate.busy = True
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.2, window=context.window)
         wm.progress_begin(0, 100)
@@ -67,6 +69,7 @@ class OBA_OT_simulate(bpy.types.Operator):
         return {'RUNNING_MODAL'}
 
     def _end(self, context):
+        OBA_OT_simulate.busy = False
         wm = context.window_manager
         wm.event_timer_remove(self._timer)
         wm.progress_end()

@@ -6,6 +6,7 @@ when standard error is not a terminal and --progress-every is 1
 (docs/cli.md); a reader thread collects the lines so that polling never
 blocks Blender's interface. Ctrl-C (SIGINT) stops a run cleanly.
 """
+import atexit
 import os
 import re
 import shutil
@@ -72,6 +73,15 @@ def volumes(oba, scene_path, names, timeout=600):
     return found
 
 
+_running = set()  # the runs to stop if Blender quits first
+
+
+@atexit.register
+def _stop_all():
+    for run in list(_running):
+        run.cancel()
+
+
 class Run:
     """`oba run SCENE --out DIR` in the background."""
 
@@ -88,6 +98,7 @@ class Run:
             start_new_session=True)  # Ctrl-C in Blender's terminal is Blender's, not oba's
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
+        _running.add(self)
 
     def _read(self):
         for line in self.process.stderr:
@@ -104,6 +115,7 @@ class Run:
         code = self.process.poll()
         if code is not None:
             self._reader.join()
+            _running.discard(self)
         return code
 
     def progress(self):
@@ -128,8 +140,10 @@ class Run:
                 self.process.kill()
                 self.process.wait()
         self._reader.join()
+        _running.discard(self)
 
     def wait(self):
         self.process.wait()
         self._reader.join()
+        _running.discard(self)
         return self.process.returncode

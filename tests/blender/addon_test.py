@@ -446,6 +446,13 @@ def scenario_cancel(addon):
           f"the deleted object is not reported: {driver.reports}")
     print("addon_test: the operator reported", driver.reports[-1])
 
+    # A run still going when Blender quits is stopped (what atexit calls).
+    scene.frame_end = 601
+    job = addon.job.SimulationJob(scene, bpy.context.evaluated_depsgraph_get(), oba)
+    addon.runner._stop_all()
+    check(job.run.process.returncode == 130, f"at exit oba ended with {job.run.process.returncode}, not 130")
+    job.close()
+
 
 class ModalDriver:
     """Drives the modal operator's methods as Blender's event loop would,
