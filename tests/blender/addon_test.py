@@ -450,7 +450,8 @@ def scenario_cancel(addon):
     scene.frame_end = 601
     job = addon.job.SimulationJob(scene, bpy.context.evaluated_depsgraph_get(), oba)
     addon.runner._stop_all()
-    check(job.run.process.returncode == 130, f"at exit oba ended with {job.run.process.returncode}, not 130")
+    # 130 once oba handles Ctrl-C; killed by it (-SIGINT) if still starting.
+    check(job.run.process.returncode in (130, -2), f"at exit oba ended with {job.run.process.returncode}")
     job.close()
 
 
