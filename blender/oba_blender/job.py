@@ -13,7 +13,12 @@ from . import export, keyframes, runner
 
 
 class JobError(Exception):
-    """The job stopped; the message says why (oba's messages included)."""
+    """The job stopped; the message says why (oba's messages included), and
+    `report` is the export's report when the export got that far."""
+
+    def __init__(self, message, report=None):
+        super().__init__(message)
+        self.report = report
 
 
 def scene_options(props):
@@ -41,7 +46,7 @@ class SimulationJob:
         self.report = self.exported.report
         if self.report.errors:
             self.close()
-            raise JobError("; ".join(self.report.errors))
+            raise JobError("; ".join(self.report.errors), self.report)
         names = [b.name for b in self.exported.bodies]
         try:
             os.makedirs(self.dir, exist_ok=True)
@@ -52,7 +57,7 @@ class SimulationJob:
             self.run = runner.Run(oba, self.scene_path, self.dir, names)
         except (OSError, runner.ObaError) as e:
             self.close()
-            raise JobError(str(e)) from e
+            raise JobError(str(e), self.report) from e
 
     def _write(self, scene_json):
         with open(self.scene_path, "w") as f:

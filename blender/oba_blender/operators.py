@@ -13,6 +13,13 @@ def report_lines(operator, report):
         operator.report({level}, message)
 
 
+def report_failure(operator, error):
+    """A job that did not start: what the export found, then why."""
+    if getattr(error, "report", None) is not None:
+        report_lines(operator, error.report)
+    operator.report({'ERROR'}, str(error))
+
+
 def report_done(operator, job):
     for name in job.missing:
         operator.report({'WARNING'}, f"oba: '{name}' is gone from the scene: not keyed")
@@ -48,7 +55,7 @@ class OBA_OT_simulate(bpy.types.Operator):
             report_lines(self, job.report)
             job.run_to_end()
         except (job_module.JobError, runner.ObaError) as e:
-            self.report({'ERROR'}, str(e))
+            report_failure(self, e)
             return {'CANCELLED'}
         report_done(self, job)
         return {'FINISHED'}
@@ -57,7 +64,7 @@ class OBA_OT_simulate(bpy.types.Operator):
         try:
             self._job = self._start(context)
         except (job_module.JobError, runner.ObaError) as e:
-            self.report({'ERROR'}, str(e))
+            report_failure(self, e)
             return {'CANCELLED'}
         report_lines(self, self._job.report)
         OBA_OT_simulate.busy = True

@@ -394,6 +394,7 @@ def scenario_report(addon):
     except addon.job.JobError as e:
         print("addon_test: oba refused:", e)
         check("'Overlap A'" in str(e) and "'Overlap B'" in str(e), f"the error does not name the objects: {e}")
+        check(e.report is not None and "Hinge" in dict(e.report.unmapped), "the refused job lost the export's report")
 
 
 def scenario_cancel(addon):
