@@ -356,6 +356,15 @@ def scenario_report(addon):
     check("oba takes at most 20000" in dict(ex.report.unmapped)["Fine ball"], "the hull's size is not the reason")
     check(ex.body("L block").friction == 0.5, "without bullet_friction the friction is not Blender's value")
     bpy.data.objects.remove(bpy.data.objects["Fine ball"])  # slow to export, and checked
+
+    # Unit Scale: a Blender unit of 0.5 m halves lengths and gravity.
+    scene.unit_settings.scale_length = 0.5
+    half = addon.export.export_scene(scene, bpy.context.evaluated_depsgraph_get(), bullet_friction=False)
+    scene.unit_settings.scale_length = 1.0
+    check(half.body("Tube").position == tuple(0.5 * c for c in ex.body("Tube").position)
+          and half.gravity[2] == 0.5 * ex.gravity[2], "the Unit Scale is not applied to positions and gravity")
+    check(half.body("Tube").parts[0]["radius"] == 0.5 * ex.body("Tube").parts[0]["radius"],
+          "the Unit Scale is not applied to the shapes")
     check(any("'Empty mesh' is not simulated" in w for w in ex.report.warnings), "the unmapped object is not listed")
     check(any("'Tube'" in n and "prism" in n for n in ex.report.notes), "the cylinder's approximation is not noted")
     shapes = {s["name"]: s for s in ex.to_json()["shapes"]}
