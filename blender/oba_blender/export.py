@@ -13,9 +13,9 @@ unit_settings.scale_length metres, applied to every length, velocity and
 to gravity.
 """
 import math
-import struct
 
 from . import geometry as g
+from .geometry import as_typed
 from . import shapes
 
 # Custom properties of an object that give its initial velocities, in world
@@ -118,22 +118,6 @@ class ExportedScene:
                 "joints": [{"bodies": [a, b], "point": list(p)} for a, b, p in self.joints]}
 
 
-def _float32(v):
-    return struct.unpack("<f", struct.pack("<f", v))[0]
-
-
-def as_typed(v):
-    """The number the user typed for a Blender (float32) property: the
-    shortest decimal with the same float32, so that the scene file says
-    friction 0.3 rather than 0.30000001192092896."""
-    target = _float32(v)
-    for digits in range(1, 10):
-        candidate = float(f"{v:.{digits}g}")
-        if _float32(candidate) == target:
-            return candidate
-    return v
-
-
 def _color(obj):
     material = obj.active_material
     rgba = material.diffuse_color if material is not None else obj.color
@@ -168,6 +152,23 @@ def _to_user(user_position, user_orientation, m, unit):
     cols = [g.quat_rotate(inverse, (m[0][k] * unit, m[1][k] * unit, m[2][k] * unit)) for k in range(3)]
     t = g.quat_rotate(inverse, g.sub((m[0][3] * unit, m[1][3] * unit, m[2][3] * unit), user_position))
     return [[cols[0][i], cols[1][i], cols[2][i], t[i]] for i in range(3)]
+
+
+def _own_scale(obj, to_user, unit):
+    """An object's map into its own user frame is its scale, up to float32
+    noise of about 1e-7: made exact (zeros off the diagonal; the scale the
+    user typed when nothing but the object's own transform places it), so
+    that a scaled box stays a box and not a compound of one slightly turned
+    part. A sheared map (under a non-uniformly scaled parent) is left as it
+    is."""
+    largest = max(abs(to_user[i][j]) for i in range(3) for j in range(3))
+    if any(abs(to_user[i][j]) > 1e-6 * largest for i in range(3) for j in range(3) if i != j):
+        return to_user
+    if obj.parent is None and not obj.constraints:
+        sizes = [as_typed(abs(obj.scale[k] * obj.delta_scale[k])) * unit for k in range(3)]
+    else:
+        sizes = [abs(to_user[k][k]) for k in range(3)]
+    return [[math.copysign(sizes[i], to_user[i][i]) if j == i else 0.0 for j in range(3)] + [0.0] for i in range(3)]
 
 
 def _vector_property(obj, key, unit, report):
@@ -281,7 +282,7 @@ def _read_body(obj, depsgraph, ex, notes, warnings):
             notes.extend(f"(child '{child.name}') {n}" for n in child_notes)
             warnings.extend(f"child '{child.name}': {w}" for w in child_warnings)
     else:
-        to_user = _to_user(body.position, body.orientation, m, ex.unit)
+        to_user = _own_scale(obj, _to_user(body.position, body.orientation, m, ex.unit), ex.unit)
         body.parts = shapes.object_parts(obj, to_user, depsgraph, notes, warnings)
     if kind == "dynamic":
         body.velocity = _vector_property(obj, VELOCITY_PROPERTY, ex.unit, ex.report)

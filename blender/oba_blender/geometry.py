@@ -7,6 +7,7 @@ so that the only rounding is Blender's own float32 storage. Vectors are
 No bpy import: these functions run anywhere.
 """
 import math
+import struct
 
 
 def sub(a, b):
@@ -167,3 +168,19 @@ def is_convex(points, faces, relative=1e-5):
         if max(distances) > tolerance and min(distances) < -tolerance:
             return False
     return True
+
+
+def _float32(v):
+    return struct.unpack("<f", struct.pack("<f", v))[0]
+
+
+def as_typed(v):
+    """The number the user typed for a Blender (float32) value: the
+    shortest decimal with the same float32, so that the scene file says
+    friction 0.3 rather than 0.30000001192092896."""
+    target = _float32(v)
+    for digits in range(1, 10):
+        candidate = float(f"{v:.{digits}g}")
+        if _float32(candidate) == target:
+            return candidate
+    return v

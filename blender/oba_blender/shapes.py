@@ -82,7 +82,7 @@ def _half_size(obj):
     """Half the object's bounding box per local axis (unscaled), as
     Blender's rigid body code sizes its primitive shapes."""
     corners = [tuple(c) for c in obj.bound_box]
-    return [(max(c[k] for c in corners) - min(c[k] for c in corners)) / 2.0 for k in range(3)]
+    return [g.as_typed((max(c[k] for c in corners) - min(c[k] for c in corners)) / 2.0) for k in range(3)]
 
 
 def _primitive(obj, to_user, notes):

@@ -16,6 +16,7 @@
 #
 # Exits 0 when every check passes, 1 when one fails.
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -95,9 +96,12 @@ def run_job(addon, scene, settings=None):
 
 
 def judge_poses(scene, exported, name="poses.csv"):
-    """Writes what Blender shows at every keyed frame (each exported
-    object's world pose, metres) and lets pose_check compare it with oba's
-    trajectory and look for overlaps."""
+    """Writes what Blender has at every keyed frame, each exported object's
+    world pose in metres, and lets pose_check compare it with oba's
+    trajectory and look for overlaps. A keyed object's pose is its keyed
+    location and quaternion (float32 keys; its world matrix, rebuilt from
+    them in float32, must agree within 1e-6), the others' their world
+    matrix."""
     path = os.path.join(out, name)
     unit = exported.unit
     with open(path, "w") as f:
@@ -105,7 +109,13 @@ def judge_poses(scene, exported, name="poses.csv"):
         for frame in range(scene.frame_start, scene.frame_end + 1):
             scene.frame_set(frame)
             for b in exported.bodies:
-                location, rotation, _ = scene.objects[b.name].matrix_world.decompose()
+                obj = scene.objects[b.name]
+                location, rotation, _ = obj.matrix_world.decompose()
+                if obj.get("oba_keyed"):
+                    turn = rotation.rotation_difference(obj.rotation_quaternion.normalized()).angle
+                    drift = max((location - obj.location).length, min(turn, 2 * math.pi - turn))  # q ~ -q
+                    check(drift < 1e-6, f"{b.name}'s world matrix is {drift} from its keys at frame {frame}")
+                    location, rotation = obj.location, obj.rotation_quaternion
                 name_field = '"' + b.name.replace('"', '""') + '"'
                 values = [c * unit for c in location] + list(rotation)
                 f.write(f"{frame - scene.frame_start},{name_field}," + ",".join(repr(v) for v in values) + "\n")
