@@ -3,6 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
 #include "scene_test_util.h"
 
 namespace oba {
@@ -12,6 +16,7 @@ using nlohmann::json;
 using test::load_error;
 using test::minimal_scene;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 TEST(SceneErrors, MinimalSceneLoads) { EXPECT_EQ(load_error(minimal_scene()), "OK"); }
@@ -189,6 +194,28 @@ TEST(SceneErrors, FramesAndFrameTime) {
   EXPECT_THAT(load_error(s), HasSubstr("t.json:/frames: must be an integer between 0 and 2147483647, got 2.5"));
 }
 
+// JSON keeps 60.0 apart from 60, and so does the loader; the message says
+// that the ".0" is what makes the number a non-integer, for every integer field.
+TEST(SceneErrors, IntegerWrittenAsDecimalSaysWhy) {
+  json s = minimal_scene();
+  s["frames"] = 60.0;
+  s["solver"] = {{"max_position_iterations", 20.0}, {"acceleration_iterations", 1e9}, {"hybrid", {{"c_max", 1.0}}}};
+  s["bodies"][1]["array"] = {{"count", {2.0, 1, 1}}, {"spacing", {2, 0, 0}}, {"jitter", {{"seed", 7.0}}}};
+  s["events"] = {{{"type", "blast"}, {"frame", 3.0}, {"center", {0, 0, 0}}, {"radius", 1}, {"impulse", 5}}};
+  const std::string e = load_error(s);
+  const std::string why = ".0: the \".0\" (or an exponent) makes a JSON number a non-integer";
+  EXPECT_THAT(e, HasSubstr("t.json:/frames: must be an integer between 0 and 2147483647, got 60" + why + "; write 60"));
+  EXPECT_THAT(e, HasSubstr("/solver/max_position_iterations: must be an integer between 1 and 1000000, got 20" + why));
+  // Out of range as well: no "write ..." then.
+  const std::string too_many = "/solver/acceleration_iterations: must be an integer between 1 and 1000, got 1000000000";
+  EXPECT_THAT(e, HasSubstr(too_many + why));
+  EXPECT_THAT(e, Not(HasSubstr(too_many + why + "; write")));
+  EXPECT_THAT(e, HasSubstr("/solver/hybrid/c_max: must be an integer between 0 and 1000000, got 1" + why));
+  EXPECT_THAT(e, HasSubstr("/bodies/1/array/count/0: must be an integer between 1 and 100000, got 2" + why));
+  EXPECT_THAT(e, HasSubstr("/bodies/1/array/jitter/seed: must be an integer between 0 and 2147483647, got 7" + why));
+  EXPECT_THAT(e, HasSubstr("/events/0/frame: must be an integer between 0 and 2147483647, got 3" + why));
+}
+
 TEST(SceneErrors, EveryProblemOnItsOwnLine) {
   json s = minimal_scene();
   s["frame_time"] = -0.1;
@@ -271,6 +298,24 @@ TEST(SceneErrors, FileThatDoesNotExist) {
   Result<World> w = load_scene_file(test::kDataDir + "/missing_scene.json");
   ASSERT_FALSE(w.ok());
   EXPECT_EQ(w.error(), test::kDataDir + "/missing_scene.json: no such file");
+}
+
+// Refused from its size alone: a sparse file of 8 GiB would take minutes and
+// as many gigabytes of memory to read.
+TEST(SceneErrors, FileAboveTheSizeLimitIsRefusedUnread) {
+  const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / "oba_huge_scene.json";
+  for (const std::uintmax_t size : {kMaxSceneBytes + 1, std::uintmax_t{8} << 30}) {
+    { std::ofstream(path) << "{}"; }
+    std::filesystem::resize_file(path, size);
+    const auto start = std::chrono::steady_clock::now();
+    Result<World> w = load_scene_file(path);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_FALSE(w.ok());
+    EXPECT_EQ(w.error(), path.string() + ": " + std::to_string(size) +
+                             " bytes is more than the 64 MiB a scene file may have (large meshes belong in OBJ files)");
+    EXPECT_LT(seconds, 1.0);
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -32,24 +32,30 @@ std::string printable(std::string_view text) {
 }  // namespace
 
 void Diagnostics::error(std::string_view pointer, std::string_view reason) {
-  std::string line = file_;
-  line += ':';
-  line += pointer.empty() ? std::string_view("/") : pointer;
-  line += ": ";
-  line += reason;
-  lines_.push_back(printable(line));
+  problems_.push_back(Problem{std::string(pointer), 0, 0, std::string(reason)});
 }
 
 void Diagnostics::error_at(std::size_t line, std::size_t column, std::string_view reason) {
-  lines_.push_back(printable(file_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
-                             std::string(reason)));
+  problems_.push_back(Problem{std::nullopt, line, column, std::string(reason)});
+}
+
+void Diagnostics::error_in_file(std::string_view reason) {
+  problems_.push_back(Problem{std::nullopt, 0, 0, std::string(reason)});
 }
 
 std::string Diagnostics::message() const {
   std::string all;
-  for (const std::string& line : lines_) {
+  for (const Problem& p : problems_) {
+    std::string line = file_ + ':';
+    if (p.pointer) {
+      line += p.pointer->empty() ? std::string_view("/") : std::string_view(*p.pointer);
+      line += ':';
+    } else if (p.line > 0) {
+      line += std::to_string(p.line) + ':' + std::to_string(p.column) + ':';
+    }
+    line += ' ' + p.reason;
     if (!all.empty()) all += '\n';
-    all += line;
+    all += printable(line);
   }
   return all;
 }

@@ -6,11 +6,20 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace oba::scene {
+
+// One problem, where it is: at a JSON pointer, at a line and column of text
+// that is not JSON, or (neither) the file as a whole (missing, too large).
+struct Problem {
+  std::optional<std::string> pointer;  // RFC 6901; "" is the root
+  std::size_t line = 0, column = 0;    // 1-based; 0 when not located in the text
+  std::string reason;
+};
 
 class Diagnostics {
  public:
@@ -22,15 +31,18 @@ class Diagnostics {
   void error(std::string_view pointer, std::string_view reason);
   // `<file>:<line>:<column>: <reason>` (both 1-based).
   void error_at(std::size_t line, std::size_t column, std::string_view reason);
+  // `<file>: <reason>`: the file as a whole.
+  void error_in_file(std::string_view reason);
 
-  bool empty() const { return lines_.empty(); }
-  std::size_t count() const { return lines_.size(); }
+  bool empty() const { return problems_.empty(); }
+  std::size_t count() const { return problems_.size(); }
+  const std::vector<Problem>& problems() const { return problems_; }
   // Every problem, one per line, in the order found.
   std::string message() const;
 
  private:
   std::string file_;
-  std::vector<std::string> lines_;
+  std::vector<Problem> problems_;
 };
 
 // The pointer of a member or element below `parent`, escaping '~' and '/'

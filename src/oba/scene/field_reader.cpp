@@ -1,6 +1,7 @@
 #include "oba/scene/field_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 
@@ -103,8 +104,18 @@ std::optional<int> read_int(const Json& value, std::string_view pointer, int min
     const auto v = value.get<Json::number_integer_t>();
     if (v >= min && v <= max) return static_cast<int>(v);
   }
-  d.error(pointer, "must be an integer between " + std::to_string(min) + " and " + std::to_string(max) +
-                       ", got " + describe(value));
+  std::string problem = "must be an integer between " + std::to_string(min) + " and " + std::to_string(max);
+  const double whole = value.is_number_float() ? value.get<double>() : 0.5;
+  if (std::isfinite(whole) && std::trunc(whole) == whole && std::abs(whole) < 1e15) {
+    // 60.0 (or 6e1) would be described as "60", and "got 60" puzzles: say why.
+    char text[32];
+    std::snprintf(text, sizeof text, "%.0f", whole);
+    problem += std::string(", got ") + text + ".0: the \".0\" (or an exponent) makes a JSON number a non-integer";
+    if (whole >= min && whole <= max) problem += std::string("; write ") + text;
+  } else {
+    problem += ", got " + describe(value);
+  }
+  d.error(pointer, problem);
   return std::nullopt;
 }
 

@@ -491,30 +491,57 @@ class SceneReader {
   std::vector<std::string> body_pointers_;  // of each body's "bodies" entry
 };
 
+// Reads `json` into a world, or nothing with the problems in `d`.
+std::optional<World> read_scene(std::string_view json, const std::filesystem::path& base_dir, Diagnostics& d,
+                                const std::string& display_name) {
+  const std::optional<Json> root = scene::parse_json(json, d);
+  if (!root || !d.empty()) return std::nullopt;
+  SceneReader reader(d, base_dir);
+  return reader.read(*root, std::filesystem::path(display_name).stem().string());
+}
+
 }  // namespace
 
 Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
                               const std::string& display_name) {
   Diagnostics d(display_name);
-  const std::optional<Json> root = scene::parse_json(json, d);
-  if (!root || !d.empty()) return Error{d.message()};
-  SceneReader reader(d, base_dir);
-  std::optional<World> world = reader.read(*root, std::filesystem::path(display_name).stem().string());
+  std::optional<World> world = read_scene(json, base_dir, d, display_name);
   if (!world) return Error{d.message()};
   return std::move(*world);
 }
 
-Result<World> load_scene_file(const std::filesystem::path& path) {
+SceneCheck check_scene_file(const std::filesystem::path& path) {
   const std::string name = path.string();
+  Diagnostics d(name);
+  SceneCheck check;
   std::error_code ec;
+  std::uintmax_t size = 0;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    return Error{name + ": " + (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file")};
+    d.error_in_file(std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+  } else if (size = std::filesystem::file_size(path, ec); ec) {
+    d.error_in_file("cannot read its size: " + ec.message());
+  } else if (size > kMaxSceneBytes) {
+    d.error_in_file(std::to_string(size) + " bytes is more than the " + std::to_string(kMaxSceneBytes >> 20) +
+                    " MiB a scene file may have (large meshes belong in OBJ files)");
+  } else if (std::ifstream in(path, std::ios::binary); !in) {
+    d.error_in_file("cannot be opened");
+  } else {
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+      d.error_in_file("read error");
+    } else {
+      check.world = read_scene(text, path.parent_path(), d, name);
+    }
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{name + ": cannot be opened"};
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return Error{name + ": read error"};
-  return load_scene_text(text, path.parent_path(), name);
+  check.errors = d.problems();
+  check.message = d.message();
+  return check;
+}
+
+Result<World> load_scene_file(const std::filesystem::path& path) {
+  SceneCheck check = check_scene_file(path);
+  if (!check.world) return Error{check.message};
+  return std::move(*check.world);
 }
 
 }  // namespace oba

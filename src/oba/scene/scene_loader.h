@@ -8,10 +8,14 @@
 // memory (bodies, hull points, parts, nesting) are bounded and reported.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "oba/scene/diagnostics.h"
 #include "oba/util/result.h"
 #include "oba/world/world.h"
 
@@ -19,10 +23,23 @@ namespace oba {
 
 // The most bodies a scene may have, generated copies included.
 inline constexpr int kMaxSceneBodies = 100000;
+// The largest scene file read (docs/scene-format.md): a thousand times the
+// largest bundled scene; a larger one is refused before it is read, which
+// would take tens of seconds for a mutated file of gigabytes.
+inline constexpr std::uintmax_t kMaxSceneBytes = 64u << 20;
 
 // Reads the file at `path`; mesh files are resolved against its folder and
 // messages name the file as `path` spells it.
 Result<World> load_scene_file(const std::filesystem::path& path);
+
+// A scene file checked in full: the world when it is valid, otherwise every
+// problem found, each located (`oba validate --json`).
+struct SceneCheck {
+  std::optional<World> world;
+  std::vector<scene::Problem> errors;
+  std::string message;  // the errors as load_scene_file gives them
+};
+SceneCheck check_scene_file(const std::filesystem::path& path);
 
 // Reads a scene from `json`; relative mesh paths are resolved against
 // `base_dir`, and messages name the scene `display_name`.
