@@ -1,12 +1,15 @@
 // A small static HTTP server for the viewer, bound to localhost only.
 //
-//   node serve.mjs [--dir DIR] [--port P]
+//   node serve.mjs [--dir DIR] [--port P] [--until-stdin-closes]
 //
 // Serves the viewer (index.html, src/, and the two npm packages it imports) at
 // / and the output folder DIR of `oba run` at /data/. `oba view DIR` runs it;
 // render.mjs and the tests start it in-process through startServer(). Port 0
 // (the default here) asks the system for a free port; the URL is printed on
-// stdout as "oba view: serving DIR at http://127.0.0.1:P/".
+// stdout as "oba view: serving DIR at http://127.0.0.1:P/". It stops on
+// SIGINT, SIGTERM and SIGHUP, and with --until-stdin-closes also when its
+// standard input ends: `oba view` passes a pipe that closes when oba ends,
+// however it ends (src/cli/view_command.cpp).
 //
 // Only GET and HEAD are answered, and only for files below the two roots: a
 // request that resolves outside them (../, symlinks aside) is a 404, so the
@@ -104,15 +107,17 @@ export function startServer({ dataDir = null, port = 0, host = '127.0.0.1' } = {
 }
 
 function usage(message) {
-  console.error(`serve: ${message}\nusage: node serve.mjs [--dir DIR] [--port P]`);
+  console.error(`serve: ${message}\nusage: node serve.mjs [--dir DIR] [--port P] [--until-stdin-closes]`);
   process.exit(2);
 }
 
 async function main(args) {
   let dataDir = null;
   let port = 0;
+  let untilStdinCloses = false;
   for (let i = 0; i < args.length; ++i) {
-    if (args[i] === '--dir' && i + 1 < args.length) dataDir = args[++i];
+    if (args[i] === '--until-stdin-closes') untilStdinCloses = true;
+    else if (args[i] === '--dir' && i + 1 < args.length) dataDir = args[++i];
     else if (args[i] === '--port' && i + 1 < args.length) port = Number(args[++i]);
     else usage(`unknown argument ${args[i]}`);
   }
@@ -134,12 +139,19 @@ async function main(args) {
   console.log(`oba view: serving ${dataDir ? path.resolve(dataDir) : 'no folder (drop files on the page)'} at ${started.url}`);
   console.log('oba view: press Ctrl-C to stop');
   // Ctrl-C is how a viewing session ends: a normal exit, not a failure.
+  let stopping = false;
   const stop = () => {
+    if (stopping) return;  // Ctrl-C reaches node from the terminal and from oba
+    stopping = true;
     started.server.close(() => process.exit(0));
     started.server.closeAllConnections();
   };
-  process.on('SIGINT', stop);
-  process.on('SIGTERM', stop);
+  for (const signal of ['SIGINT', 'SIGTERM', 'SIGHUP']) process.on(signal, stop);
+  if (untilStdinCloses) {
+    process.stdin.on('end', stop);
+    process.stdin.on('error', stop);
+    process.stdin.resume();
+  }
 }
 
 if (process.argv[1] && path.resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {

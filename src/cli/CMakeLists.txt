@@ -1,6 +1,9 @@
 # The oba executable: one file per sub-command.
 add_executable(oba
   main.cpp
+  command_line.cpp
+  data_dir.cpp
+  option_checks.cpp
   progress.cpp
   interrupt.cpp
   run_command.cpp
@@ -11,5 +14,19 @@ add_executable(oba
   qp_command.cpp
   view_command.cpp)
 target_link_libraries(oba PRIVATE oba_options oba_sim oba_scene oba_io oba_collision oba_qp nlohmann_json::nlohmann_json CLI11::CLI11)
-# `oba view` and `oba render` find the viewer's scripts in the source tree.
-target_compile_definitions(oba PRIVATE OBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# What oba needs at run time, the viewer that `oba view` and `oba render`
+# serve and the bundled scenes of `oba bench`, it finds in PREFIX/share/oba
+# when installed, else in the source tree (data_dir.h).
+include(GNUInstallDirs)
+file(RELATIVE_PATH oba_data_from_bin "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/oba")
+target_compile_definitions(oba PRIVATE
+  OBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OBA_INSTALL_DATA_DIR="${oba_data_from_bin}")
+
+# `cmake --install build/release --prefix PREFIX` (README.md): the command,
+# the viewer with its npm packages (three and uPlot for the page,
+# playwright-core for `oba render`) and the scenes with their meshes.
+install(TARGETS oba RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/viewer/ DESTINATION ${CMAKE_INSTALL_DATADIR}/oba/viewer
+        USE_SOURCE_PERMISSIONS MESSAGE_NEVER)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/oba/scenes MESSAGE_NEVER)

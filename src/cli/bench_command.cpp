@@ -1,8 +1,9 @@
-// oba bench [SCENES...]: runs scenes and prints the columns of the paper's
-// Table 2 (Milenkovic & Schmidl 2001, section 4) beside the paper's own
-// figures, as Markdown on standard output and as bench.md and bench.csv in
-// the output folder. Without SCENES it runs the eight scenes of Table 2 from
-// the source tree's scenes/ folder. The columns are documented in
+// oba bench SCENES... | --all: runs scenes and prints the columns of the
+// paper's Table 2 (Milenkovic & Schmidl 2001, section 4) beside the paper's
+// own figures, as Markdown on standard output and as bench.md and bench.csv
+// in the output folder. --all runs the eight scenes of Table 2 from the
+// bundled scenes/ folder; as that takes hours, it must be asked for, and
+// the estimate is printed first. The columns are documented in
 // docs/results.md.
 //
 // Two options serve the efficiency experiment of section 4 (Figure 9):
@@ -10,24 +11,26 @@
 // COUNT at a time every EVERY frames ("200 cubes in packages of nine at every
 // ten frames"), and --qp-log FILE records every QP the stages solve
 // (sim/qp_log.h) as CSV.
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <algorithm>
-#include <chrono>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "data_dir.h"
 #include "interrupt.h"
 #include "oba/scene/scene_loader.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
 #include "oba/util/result.h"
+#include "option_checks.h"
+#include "progress.h"
 
 namespace oba::cli {
 namespace {
@@ -51,10 +54,43 @@ constexpr PaperRow kTable2[] = {
     {"hourglass", "1000", 1723.4, 1673.6, 1673.6, 2000, 13.5, 2.6, 0},
     {"robot", "306", 308, 507.7, 507.7, 580, 75.5, 6, 2.7}};
 
+// Processor milliseconds a frame of each scene of Table 2 took in the table
+// of docs/results.md (the project's 2-core build machine, December 2026),
+// for the estimate said before a run: `oba bench --all` takes hours.
+struct ReferenceSpeed {
+  const char* scene;
+  double cpu_ms_per_frame;
+};
+
+constexpr ReferenceSpeed kReferenceSpeed[] = {{"stack", 11.5},       {"cubejam", 171.2},  {"wall", 103.4},
+                                              {"jacks", 65.1},        {"pendulum", 0.9},   {"hybrid", 695.5},
+                                              {"hourglass", 12802.4}, {"robot", 4207.3}};
+
 const PaperRow* paper_row(const std::string& name) {
   for (const PaperRow& r : kTable2)
     if (name == r.scene) return &r;
   return nullptr;
+}
+
+// Seconds the first `frames` frames of bundled scene `name` take at the
+// reference speed; nothing for another scene.
+std::optional<double> estimated_seconds(const std::string& name, int frames) {
+  for (const ReferenceSpeed& r : kReferenceSpeed)
+    if (name == r.scene) return frames * r.cpu_ms_per_frame / 1000.0;
+  return std::nullopt;
+}
+
+// "40 s", "12 min", "8.2 h".
+std::string duration_text(double seconds) {
+  char buf[32];
+  if (seconds < 90) {
+    std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+  } else if (seconds < 5400) {
+    std::snprintf(buf, sizeof buf, "%.0f min", seconds / 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.1f h", seconds / 3600);
+  }
+  return buf;
 }
 
 // Our measurement of one scene: per-frame means of the FrameStats columns.
@@ -78,13 +114,14 @@ struct BenchOptions {
   std::string release;  // "EVERY:COUNT", empty: every body from the start
   std::string qp_log;
   std::string out = "out/bench";
+  bool all = false;  // the eight scenes of Table 2
   bool quiet = false;
 };
 
 // A bare name ("stack") is a bundled scene; anything else is a path.
 std::filesystem::path scene_path(const std::string& s) {
   if (s.find('/') == std::string::npos && s.find('.') == std::string::npos)
-    return std::filesystem::path(OBA_SOURCE_DIR) / "scenes" / (s + ".json");
+    return data_dir("scenes") / (s + ".json");
   return s;
 }
 
@@ -157,7 +194,8 @@ void flush_qp_log(std::FILE* f, QpLog& log) {
 Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   const int frames_override = opt.frames;
   const bool quiet = opt.quiet;
-  Result<World> loaded = load_scene_file(scene_path(scene));
+  const std::filesystem::path path = scene_path(scene);
+  Result<World> loaded = load_scene_file(path);
   if (!loaded.ok()) return Error{loaded.error()};
   World world = std::move(loaded).value();
   Release release;
@@ -175,6 +213,11 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   for (const Body& b : world.bodies) count_solid(b);
   for (const Body& b : release.held) count_solid(b);
   const int frames = frames_override >= 0 ? frames_override : world.settings.frames;
+  if (!quiet) {
+    const std::optional<double> estimate = estimated_seconds(m.scene, frames);
+    std::fprintf(stderr, "oba bench: %s (%s), %d frames%s\n", m.scene.c_str(), path.c_str(), frames,
+                 estimate ? (", about " + duration_text(*estimate)).c_str() : "");
+  }
   Simulation sim(world);
   QpLog log;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> qp_file(nullptr, &std::fclose);
@@ -185,7 +228,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
     sim.set_qp_log(&log);
   }
   const std::clock_t cpu_start = std::clock();
-  auto last_line = std::chrono::steady_clock::now();
+  Progress progress(frames, 0, quiet);
   while (m.frames < frames && !interrupt_requested()) {
     if (release.every > 0) release_due(world, sim, release);
     const FrameStats s = sim.step();
@@ -202,16 +245,9 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
     m.acceleration_seconds += s.acceleration_seconds;
     m.rd_seconds += s.rd_seconds;
     m.warnings += s.warnings;
-    // A line every ten frames, and after any frame that ends 30 s or more
-    // after the last line: the Hourglass's and the Robot's frames can take
-    // minutes.
-    const auto now = std::chrono::steady_clock::now();
-    if (!quiet && (m.frames % 10 == 0 || now - last_line >= std::chrono::seconds(30))) {
-      std::fprintf(stderr, "  %s: frame %d/%d, %.1f ms/frame\n", m.scene.c_str(), m.frames, frames,
-                   1e3 * m.seconds / m.frames);
-      last_line = now;
-    }
+    progress.update(m.frames);
   }
+  progress.finish(m.frames);
   m.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   if (m.frames > 0) {
     const double n = m.frames;
@@ -296,8 +332,27 @@ bool write_text(const std::filesystem::path& path, const std::string& text) {
 
 int bench(const BenchOptions& opt) {
   std::vector<std::string> scenes = opt.scenes;
-  if (scenes.empty())
-    for (const PaperRow& r : kTable2) scenes.emplace_back(r.scene);
+  double all_seconds = 0;
+  for (const PaperRow& r : kTable2) {
+    if (opt.all) scenes.emplace_back(r.scene);
+    all_seconds += estimated_seconds(r.scene, opt.frames >= 0 ? opt.frames : r.frames).value_or(0);
+  }
+  // The eight scenes take hours: never start them by accident.
+  if (scenes.empty()) {
+    std::string names;
+    for (const PaperRow& r : kTable2) names += std::string(r.scene) + ", ";
+    std::fprintf(stderr,
+                 "oba bench: which scenes? Give names of bundled scenes (%sefficiency) or scene files,\n"
+                 "or --all for the eight scenes of Table 2 (about %s on a 2-core machine, docs/results.md)\n",
+                 names.c_str(), duration_text(all_seconds).c_str());
+    return kExitUsage;
+  }
+  if (opt.all && !opt.quiet) {
+    std::fprintf(stderr,
+                 "oba bench: the eight scenes of Table 2, about %s on a 2-core machine; Ctrl-C stops and "
+                 "writes the table of the frames done\n",
+                 duration_text(all_seconds).c_str());
+  }
   if (!opt.qp_log.empty() && scenes.size() != 1) {
     std::fprintf(stderr, "oba bench: --qp-log records one scene; give exactly one\n");
     return kExitUsage;
@@ -306,7 +361,6 @@ int bench(const BenchOptions& opt) {
   std::vector<Measured> rows;
   for (const std::string& s : scenes) {
     if (interrupt_requested()) break;
-    if (!opt.quiet) std::fprintf(stderr, "oba bench: %s\n", s.c_str());
     Result<Measured> m = measure(s, opt);
     if (!m.ok()) {
       std::fprintf(stderr, "%s\n", m.error().c_str());
@@ -333,10 +387,11 @@ int bench(const BenchOptions& opt) {
 void add_bench_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Run scenes and print the paper's Table 2 columns beside its figures");
-  cmd->add_option("scenes", opt->scenes,
-                  "Scene files, or names of bundled scenes (default: the eight scenes of Table 2)");
+  CLI::Option* scenes = cmd->add_option("scenes", opt->scenes, "Scene files, or names of bundled scenes (stack, ...)");
+  cmd->add_flag("--all", opt->all, "The eight scenes of Table 2 at full length (hours: the estimate is printed first)")
+      ->excludes(scenes);
   cmd->add_option("--frames", opt->frames, "Frames per scene (default: each scene's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number());
   cmd->add_option("--out", opt->out, "Folder for bench.md and bench.csv (default: out/bench)");
   cmd->add_option("--release", opt->release,
                   "EVERY:COUNT: hold the dynamic bodies back and drop COUNT of them every EVERY frames, "

@@ -1,15 +1,20 @@
 // oba contacts SCENE --frame K: the close pairs, their separating planes,
 // critical vertices and contact points after K frames, as JSON, so that a
 // user can see why two bodies do what they do (schema in docs/collision.md).
+// The K frames are simulated with the progress of `oba run` on standard
+// error; K past the scene's end is refused.
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <string>
 
 #include "commands.h"
+#include "interrupt.h"
+#include "option_checks.h"
 #include "oba/collision/contacts_report.h"
 #include "oba/scene/scene_loader.h"
 #include "oba/sim/simulation.h"
+#include "progress.h"
 
 namespace oba::cli {
 namespace {
@@ -18,6 +23,7 @@ struct ContactsOptions {
   std::string scene;
   int frame = 0;
   std::string out;
+  bool quiet = false;
 };
 
 int contacts(const ContactsOptions& opt) {
@@ -27,8 +33,23 @@ int contacts(const ContactsOptions& opt) {
     return kExitBadInput;
   }
   World world = std::move(loaded).value();
+  if (opt.frame > world.settings.frames) {
+    std::fprintf(stderr, "oba contacts: --frame %d is after the scene's last frame, %d (%s: \"frames\": %d)\n",
+                 opt.frame, world.settings.frames, opt.scene.c_str(), world.settings.frames);
+    return kExitUsage;
+  }
   Simulation sim(world);
-  for (int f = 0; f < opt.frame; ++f) sim.step();
+  install_interrupt_handler();
+  Progress progress(opt.frame, 0, opt.quiet || opt.frame == 0);
+  for (int f = 0; f < opt.frame && !interrupt_requested(); ++f) {
+    sim.step();
+    progress.update(f + 1);
+  }
+  progress.finish(world.frame);
+  if (world.frame < opt.frame) {
+    std::fprintf(stderr, "oba contacts: interrupted after frame %d of %d\n", world.frame, opt.frame);
+    return kExitInterrupted;
+  }
   nlohmann::json report = collision::contacts_report(world);
   report["frame"] = world.frame;
   report["time"] = world.time;
@@ -53,9 +74,12 @@ void add_contacts_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "contacts", "Print the close pairs, separating planes and contact points of one frame as JSON");
   cmd->add_option("scene", opt->scene, "Scene file")->required();
-  cmd->add_option("--frame", opt->frame, "Simulate this many frames first (default 0: the start)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frame", opt->frame,
+                  "Simulate this many frames first, at most the scene's frames (default 0: the start); "
+                  "progress on standard error")
+      ->check(whole_number());
   cmd->add_option("--out", opt->out, "Write the JSON to this file instead of standard output");
+  cmd->add_flag("-q,--quiet", opt->quiet, "No progress output");
   cmd->callback([opt, &exit_code] { exit_code = contacts(*opt); });
 }
 

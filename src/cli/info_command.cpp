@@ -1,14 +1,24 @@
-// oba info SCENE: what a scene holds: settings, materials and every body's
-// mass properties, as the simulation will see them.
+// oba info SCENE [--json]: what a scene holds: settings, materials and every
+// body's mass properties, as the simulation will see them; as a table, or
+// with --json as one object whose settings use the scene format's keys
+// (docs/cli.md).
 #include <cstdio>
+#include <iostream>
 #include <memory>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "oba/scene/scene_loader.h"
 
 namespace oba::cli {
 namespace {
+
+struct InfoOptions {
+  std::string scene;
+  bool json = false;
+};
 
 const char* kind_name(BodyKind k) {
   switch (k) {
@@ -19,13 +29,70 @@ const char* kind_name(BodyKind k) {
   return "?";
 }
 
-int info(const std::string& path) {
-  Result<World> loaded = load_scene_file(path);
-  if (!loaded.ok()) {
-    std::fprintf(stderr, "%s\n", loaded.error().c_str());
-    return kExitBadInput;
+// A body's mass properties from its shape and material, static and animated
+// bodies included (the simulation gives those infinite mass).
+MassProperties mass_of(const World& w, const Body& b) {
+  return w.shape_of(b).mass_properties(w.material_of(b).density);
+}
+
+nlohmann::ordered_json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::ordered_json info_json(const World& w, const std::string& path) {
+  const SimulationSettings& s = w.settings;
+  const SolverSettings& v = s.solver;
+  nlohmann::ordered_json solver = {
+      {"objective", v.objective == PositionObjective::kDiameterWeighted ? "diameter" : "mass"},
+      {"close_distance", v.close_distance},
+      {"slab_width", v.slab_width},
+      {"rotation_bound", v.rotation_bound},
+      {"overlap_tolerance", v.overlap_tolerance},
+      {"contact_tolerance", v.contact_tolerance},
+      {"improvement_tolerance", v.improvement_tolerance},
+      {"max_position_iterations", v.max_position_iterations},
+      {"acceleration_iterations", v.acceleration_iterations},
+      {"restitution_threshold", v.restitution_threshold},
+      {"qp_backend", v.qp_backend},
+      {"look_ahead", v.look_ahead},
+      {"active_set_guess", v.active_set_guess},
+      {"hybrid", {{"c_max", v.hybrid_max_collisions}, {"v_min", v.hybrid_min_velocity}}}};
+  nlohmann::ordered_json out = {{"file", path},
+                        {"name", w.name},
+                        {"settings",
+                         {{"frames", s.frames},
+                          {"frame_time", s.frame_time},
+                          {"duration", s.frames * s.frame_time},
+                          {"gravity", vec_json(s.gravity)},
+                          {"solver", solver}}},
+                        {"materials", nlohmann::ordered_json::array()},
+                        {"bodies", nlohmann::ordered_json::array()},
+                        {"joints", w.joints.size()},
+                        {"paths", w.paths.size()},
+                        {"events", w.events.size()},
+                        // None yet; there for readers of this output (as in validate --json).
+                        {"warnings", nlohmann::ordered_json::array()}};
+  for (const Material& m : w.materials) {
+    out["materials"].push_back(
+        {{"name", m.name}, {"friction", m.friction}, {"restitution", m.restitution}, {"density", m.density}});
   }
-  const World& w = loaded.value();
+  for (const Body& b : w.bodies) {
+    const Shape& shape = w.shape_of(b);
+    const MassProperties m = mass_of(w, b);
+    nlohmann::ordered_json inertia = nlohmann::ordered_json::array();
+    for (int r = 0; r < 3; ++r) inertia.push_back({m.inertia(r, 0), m.inertia(r, 1), m.inertia(r, 2)});
+    out["bodies"].push_back({{"name", b.name},
+                             {"kind", kind_name(b.kind)},
+                             {"material", w.material_of(b).name},
+                             {"parts", shape.parts().size()},
+                             {"mass", m.mass},
+                             {"diameter", shape.diameter()},
+                             {"center_of_mass", vec_json(b.x)},
+                             {"orientation", {b.q.w(), b.q.x(), b.q.y(), b.q.z()}},
+                             {"inertia", inertia}});
+  }
+  return out;
+}
+
+void print_table(const World& w, const std::string& path) {
   const SimulationSettings& s = w.settings;
   std::printf("scene      %s\n", path.c_str());
   std::printf("frames     %d at %.6g s (%.6g s in all)\n", s.frames, s.frame_time, s.frames * s.frame_time);
@@ -49,11 +116,26 @@ int info(const std::string& path) {
               "centre of mass [m]", "inertia (body frame) [kg m^2]");
   for (const Body& b : w.bodies) {
     const Shape& shape = w.shape_of(b);
-    const MassProperties m = shape.mass_properties(w.material_of(b).density);
+    const MassProperties m = mass_of(w, b);
     const Mat3& I = m.inertia;
     std::printf("  %-18s %-8s %5zu %12.6g %10.6g  (%8.4g, %8.4g, %8.4g)  diag (%.6g, %.6g, %.6g) off (%.3g, %.3g, %.3g)\n",
                 b.name.c_str(), kind_name(b.kind), shape.parts().size(), m.mass, shape.diameter(), b.x.x(),
                 b.x.y(), b.x.z(), I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+  }
+}
+
+int info(const InfoOptions& opt) {
+  Result<World> loaded = load_scene_file(opt.scene);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "%s\n", loaded.error().c_str());
+    return kExitBadInput;
+  }
+  if (opt.json) {
+    // Names come from the file: replace what is not UTF-8 rather than throw.
+    std::cout << info_json(loaded.value(), opt.scene).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+              << "\n";
+  } else {
+    print_table(loaded.value(), opt.scene);
   }
   return kExitOk;
 }
@@ -61,10 +143,12 @@ int info(const std::string& path) {
 }  // namespace
 
 void add_info_command(CLI::App& app, int& exit_code) {
-  auto path = std::make_shared<std::string>();
+  auto opt = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand("info", "Print a scene's settings and its bodies' mass properties");
-  cmd->add_option("scene", *path, "Scene file")->required();
-  cmd->callback([path, &exit_code] { exit_code = info(*path); });
+  cmd->add_option("scene", opt->scene, "Scene file")->required();
+  cmd->add_flag("--json", opt->json,
+                "Print one JSON object: settings (the scene format's keys), materials, bodies with mass properties");
+  cmd->callback([opt, &exit_code] { exit_code = info(*opt); });
 }
 
 }  // namespace oba::cli

@@ -1,10 +1,12 @@
 // oba: optimization-based animation of rigid bodies from the command line.
 #include <CLI/CLI.hpp>
 
+#include "command_line.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"oba: optimization-based animation of rigid bodies (Milenkovic and Schmidl, SIGGRAPH 2001)"};
+  // Named, so that usage lines say `oba` rather than the path it was run by.
+  CLI::App app{"oba: optimization-based animation of rigid bodies (Milenkovic and Schmidl, SIGGRAPH 2001)", "oba"};
   app.set_version_flag("--version", "oba 0.1.0");
   app.require_subcommand(1);
   int exit_code = oba::cli::kExitOk;
@@ -16,11 +18,16 @@ int main(int argc, char** argv) {
   oba::cli::add_view_command(app, exit_code);
   oba::cli::add_render_command(app, exit_code);
   oba::cli::add_bench_command(app, exit_code);
+  // After the commands, which would inherit it.
+  app.footer(
+      "'oba help COMMAND' or 'oba COMMAND --help' describes a command (docs/cli.md).\n"
+      "Exit codes: 0 success; 1 the job ran but failed; 2 bad command line; 3 invalid input file\n"
+      "(scene, mesh, QPS, checkpoint); 130 interrupted (outputs valid up to the last finished frame).");
+  if (const auto handled = oba::cli::check_command_words(app, argc, argv)) return *handled;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? oba::cli::kExitOk : oba::cli::kExitUsage;
+    return oba::cli::report_parse_error(app, e, argc, argv);
   }
   return exit_code;
 }

@@ -88,7 +88,8 @@ void add_qp_command(CLI::App& app, int& exit_code) {
   solve->add_option("--eps", options->settings.eps_primal,
                     "relative tolerance on primal residual, dual residual and gap")
       ->capture_default_str();
-  solve->add_option("--max-iterations", options->settings.max_iterations)->capture_default_str();
+  solve->add_option("--max-iterations", options->settings.max_iterations, "most iterations of the solver")
+      ->capture_default_str();
   solve->add_option("--time-limit", options->settings.time_limit_seconds, "seconds");
   solve->add_flag("--verbose", options->settings.verbose, "print the solver's iterations on stderr");
   solve->callback([options, &exit_code] {

@@ -27,6 +27,7 @@
 #include "oba/scene/scene_loader.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
+#include "option_checks.h"
 #include "progress.h"
 
 namespace oba::cli {
@@ -265,17 +266,19 @@ void add_run_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand("run", "Simulate a scene and write its animation, trajectory and statistics");
   cmd->add_option("scene", opt->scene, "Scene file (JSON, see docs/scene-format.md)");
   cmd->add_option("--frames", opt->frames, "Number of frames to simulate (default: the scene's, or the resumed run's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number());
   cmd->add_option("--out", opt->out, "Output folder (default: out/<scene name>)");
   cmd->add_option("--progress-every", opt->progress_every,
                   "When standard error is not a terminal, print a progress line every N frames "
                   "(and after any frame that ends 30 s after the last line)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--glb-every", opt->glb_every, "Rewrite the .glb every N frames during the run (0: only at the end)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number());
+  cmd->add_option("--glb-every", opt->glb_every,
+                  "Rewrite the .glb every N frames during the run, so that a stopped run leaves one (0: only at the end)")
+      ->capture_default_str()
+      ->check(whole_number());
   cmd->add_option("--checkpoint-every", opt->checkpoint_every,
                   "Write the full state to OUT/checkpoint.txt every N frames (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number());
   cmd->add_option("--resume", opt->resume,
                   "Continue the run in this output folder from its last checkpoint, instead of starting a SCENE")
       ->excludes("--out")
@@ -290,12 +293,12 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--c-max", opt->c_max,
                   "Hybrid: collisions per pair of bodies and frame resolved by retroactive detection "
                   "(0: pure OBA; overrides the scene's solver.hybrid.c_max)")
-      ->check(CLI::Range(0, 1000000))
+      ->check(whole_number(0, 1000000))
       ->excludes("--resume")
       ->excludes("--checkpoint-every");
   cmd->add_option("--v-min", opt->v_min,
                   "Hybrid: slower collisions (m/s) are left to OBA (overrides the scene's solver.hybrid.v_min)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->excludes("--resume")
       ->excludes("--checkpoint-every");
   cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
