@@ -27,6 +27,12 @@ target_compile_definitions(oba PRIVATE
 # the viewer with its npm packages (three and uPlot for the page,
 # playwright-core for `oba render`) and the scenes with their meshes.
 install(TARGETS oba RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# node_modules on its own, from its real path, so that its files are copied
+# even where it is a symbolic link (as in a git worktree), which install
+# would copy as the link.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/viewer/ DESTINATION ${CMAKE_INSTALL_DATADIR}/oba/viewer
-        USE_SOURCE_PERMISSIONS MESSAGE_NEVER)
+        MESSAGE_NEVER PATTERN node_modules EXCLUDE)
+file(REAL_PATH ${PROJECT_SOURCE_DIR}/viewer/node_modules oba_viewer_modules)
+install(DIRECTORY ${oba_viewer_modules}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/oba/viewer/node_modules
+        USE_SOURCE_PERMISSIONS MESSAGE_NEVER OPTIONAL)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/oba/scenes MESSAGE_NEVER)

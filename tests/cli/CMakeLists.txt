@@ -5,3 +5,7 @@ oba_add_test(cli_tests
   LIBS oba_io nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE OBA_EXE="$<TARGET_FILE:oba>")
 add_dependencies(cli_tests oba)
+
+# `cmake --install` into a temporary prefix, and the installed oba run from it.
+add_test(NAME cli_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+set_tests_properties(cli_install PROPERTIES TIMEOUT 120)

@@ -31,6 +31,10 @@ if(TARGET oba)
   add_test(NAME viewer_cli COMMAND ${require} node -- node ${here}/cli_test.mjs $<TARGET_FILE:oba> ${run_dir})
   set_tests_properties(viewer_cli PROPERTIES
     FIXTURES_REQUIRED viewer_run SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK chromium)
+  # SIGTERM, SIGINT, SIGHUP and SIGKILL to `oba view` stop its node server.
+  add_test(NAME viewer_view_stop COMMAND ${require} node -- node ${here}/view_stop_test.mjs $<TARGET_FILE:oba>)
+  set_tests_properties(viewer_view_stop PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+
   set(blender_dir ${run_dir})
   set(blender_fixture viewer_run)
 else()
