@@ -39,21 +39,25 @@ const CLI::App* subcommand_named(const CLI::App& app, std::string_view word) {
   return nullptr;
 }
 
-// The command a line runs ("oba run", "oba qp solve"), found from its words:
-// everything after a leaf command's name belongs to that command.
+// The command a line runs ("oba run", "oba qp solve"), found from its words
+// from argv[from] on: everything after a leaf command's name belongs to it.
 struct Command {
   const CLI::App* app;
   std::string path;    // "oba qp solve"
   std::string parent;  // "oba qp": what CLI::App::help wants
   int first_arg;       // argv index after the command's name
+  int stray = -1;      // argv index of a word that is not one of the commands of `app`, if any
 };
 
-Command command_of(const CLI::App& app, int argc, const char* const* argv) {
-  Command c{&app, app.get_name(), "", 1};
-  for (int i = 1; i < argc && !subcommands_of(*c.app).empty(); ++i) {
+Command command_of(const CLI::App& app, int argc, const char* const* argv, int from = 1) {
+  Command c{&app, app.get_name(), "", from};
+  for (int i = from; i < argc && !subcommands_of(*c.app).empty(); ++i) {
     if (is_option_word(argv[i])) continue;
     const CLI::App* sub = subcommand_named(*c.app, argv[i]);
-    if (sub == nullptr) break;
+    if (sub == nullptr) {
+      c.stray = i;
+      break;
+    }
     c = Command{sub, c.path + " " + sub->get_name(), c.path, i + 1};
   }
   return c;
@@ -122,21 +126,13 @@ std::optional<std::string> closest_name(std::string_view word, const std::vector
 }
 
 std::optional<int> check_command_words(const CLI::App& app, int argc, const char* const* argv) {
-  Command c{&app, app.get_name(), "", 1};
-  bool help = false;
-  for (int i = 1; i < argc && !subcommands_of(*c.app).empty(); ++i) {
-    const std::string word = argv[i];
-    if (is_option_word(word)) continue;
-    if (const CLI::App* sub = subcommand_named(*c.app, word)) {
-      c = Command{sub, c.path + " " + sub->get_name(), c.path, i + 1};
-    } else if (word == "help" && c.app == &app && !help) {
-      help = true;  // the words after it name the command to describe
-    } else {
-      return unknown_command(c, word);
-    }
-  }
-  if (!help) return std::nullopt;
-  std::cout << c.app->help(c.parent);
+  const Command c = command_of(app, argc, argv);
+  if (c.stray < 0) return std::nullopt;
+  if (c.app != &app || std::string_view(argv[c.stray]) != "help") return unknown_command(c, argv[c.stray]);
+  // `oba help [COMMAND...]`: the words after it name the command to describe.
+  const Command described = command_of(app, argc, argv, c.stray + 1);
+  if (described.stray >= 0) return unknown_command(described, argv[described.stray]);
+  std::cout << described.app->help(described.parent);
   return kExitOk;
 }
 
