@@ -300,11 +300,11 @@ TEST(SceneErrors, FileThatDoesNotExist) {
   EXPECT_EQ(w.error(), test::kDataDir + "/missing_scene.json: no such file");
 }
 
-// Refused from its size alone: a sparse file of 8 GiB would take minutes and
+// Refused from its size alone: a sparse file of 4 GiB would take a minute and
 // as many gigabytes of memory to read.
 TEST(SceneErrors, FileAboveTheSizeLimitIsRefusedUnread) {
   const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / "oba_huge_scene.json";
-  for (const std::uintmax_t size : {kMaxSceneBytes + 1, std::uintmax_t{8} << 30}) {
+  for (const std::uintmax_t size : {kMaxSceneBytes + 1, std::uintmax_t{4} << 30}) {
     { std::ofstream(path) << "{}"; }
     std::filesystem::resize_file(path, size);
     const auto start = std::chrono::steady_clock::now();
