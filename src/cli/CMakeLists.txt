@@ -3,6 +3,7 @@ add_executable(oba
   main.cpp
   progress.cpp
   interrupt.cpp
+  scene_warnings.cpp
   run_command.cpp
   bench_command.cpp
   info_command.cpp

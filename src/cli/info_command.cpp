@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands.h"
+#include "scene_warnings.h"
 #include "oba/scene/scene_loader.h"
 
 namespace oba::cli {
@@ -20,12 +21,13 @@ const char* kind_name(BodyKind k) {
 }
 
 int info(const std::string& path) {
-  Result<World> loaded = load_scene_file(path);
+  Result<LoadedScene> loaded = read_scene_file(path);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;
   }
-  const World& w = loaded.value();
+  print_scene_warnings(path, loaded.value().warnings);
+  const World& w = loaded.value().world;
   const SimulationSettings& s = w.settings;
   std::printf("scene      %s\n", path.c_str());
   std::printf("frames     %d at %.6g s (%.6g s in all)\n", s.frames, s.frame_time, s.frames * s.frame_time);

@@ -28,6 +28,7 @@
 #include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
 #include "progress.h"
+#include "scene_warnings.h"
 
 namespace oba::cli {
 namespace {
@@ -156,12 +157,13 @@ int run(const RunOptions& opt) {
                           : std::filesystem::path(opt.out);
   }
 
-  Result<World> loaded = load_scene_file(scene);
+  Result<LoadedScene> loaded = read_scene_file(scene);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;
   }
-  World world = std::move(loaded).value();
+  print_scene_warnings(scene, loaded.value().warnings);
+  World world = std::move(loaded).value().world;
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
   if (opt.v_min) world.settings.solver.hybrid_min_velocity = *opt.v_min;
   const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;

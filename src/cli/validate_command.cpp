@@ -4,18 +4,20 @@
 #include <string>
 
 #include "commands.h"
+#include "scene_warnings.h"
 #include "oba/scene/scene_loader.h"
 
 namespace oba::cli {
 namespace {
 
 int validate(const std::string& path) {
-  Result<World> loaded = load_scene_file(path);
+  Result<LoadedScene> loaded = read_scene_file(path);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;
   }
-  std::printf("%s: valid (%zu bodies)\n", path.c_str(), loaded.value().bodies.size());
+  print_scene_warnings(path, loaded.value().warnings);
+  std::printf("%s: valid (%zu bodies)\n", path.c_str(), loaded.value().world.bodies.size());
   return kExitOk;
 }
 

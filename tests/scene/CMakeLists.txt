@@ -3,5 +3,6 @@ oba_add_test(scene_tests
     scene_errors_test.cpp
     scene_world_test.cpp
     obj_file_test.cpp
+    mesh_file_test.cpp
     scene_fuzz_test.cpp
-  LIBS oba_scene)
+  LIBS oba_scene oba_io)

@@ -14,25 +14,25 @@ namespace {
 using ::testing::HasSubstr;
 
 std::string parse_error(const std::string& text) {
-  Result<std::vector<ObjPart>> parts = parse_obj(text, "m.obj");
+  Result<std::vector<MeshPart>> parts = parse_obj(text, "m.obj");
   return parts.ok() ? std::string("OK") : parts.error();
 }
 
 TEST(ObjFile, ObjectsWithFacesAreParts) {
-  Result<std::vector<ObjPart>> parts = read_obj_file(test::kDataDir + "/two_cubes.obj", "two_cubes.obj");
+  Result<std::vector<MeshPart>> parts = read_obj_file(test::kDataDir + "/two_cubes.obj", "two_cubes.obj");
   ASSERT_TRUE(parts.ok()) << parts.error();
   ASSERT_EQ(parts.value().size(), 2u);
   EXPECT_EQ(parts.value()[0].name, "left");
   EXPECT_EQ(parts.value()[0].line, 4);
   EXPECT_EQ(parts.value()[1].name, "right");
   // The right cube's 24 written corners are 8 distinct points.
-  for (const ObjPart& part : parts.value()) EXPECT_EQ(part.points.size(), 8u) << part.name;
+  for (const MeshPart& part : parts.value()) EXPECT_EQ(part.points.size(), 8u) << part.name;
   const auto& right = parts.value()[1].points;
   EXPECT_TRUE(std::all_of(right.begin(), right.end(), [](const Vec3& p) { return p.x() == 2 || p.x() == 3; }));
 }
 
 TEST(ObjFile, WithoutFacesEachObjectOwnsItsVertices) {
-  Result<std::vector<ObjPart>> parts = read_obj_file(test::kDataDir + "/point_clouds.obj", "point_clouds.obj");
+  Result<std::vector<MeshPart>> parts = read_obj_file(test::kDataDir + "/point_clouds.obj", "point_clouds.obj");
   ASSERT_TRUE(parts.ok()) << parts.error();
   ASSERT_EQ(parts.value().size(), 2u);
   EXPECT_EQ(parts.value()[0].points.size(), 4u);
@@ -43,7 +43,7 @@ TEST(ObjFile, WithoutFacesEachObjectOwnsItsVertices) {
 TEST(ObjFile, FacesSelectTheirVerticesOnly) {
   // The group uses three of the four earlier vertices and one of its own.
   const std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 9 9 9\ng tri\nv 0 0 1\nf 1 2 3\nf 1 2 -1\n";
-  Result<std::vector<ObjPart>> parts = parse_obj(text, "m.obj");
+  Result<std::vector<MeshPart>> parts = parse_obj(text, "m.obj");
   ASSERT_TRUE(parts.ok()) << parts.error();
   ASSERT_EQ(parts.value().size(), 1u);
   EXPECT_EQ(parts.value()[0].name, "tri");
@@ -51,7 +51,7 @@ TEST(ObjFile, FacesSelectTheirVerticesOnly) {
 }
 
 TEST(ObjFile, WindowsLineEndingsAndComments) {
-  Result<std::vector<ObjPart>> parts = parse_obj("o a # first\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nv 0 0 1\r\n", "m.obj");
+  Result<std::vector<MeshPart>> parts = parse_obj("o a # first\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nv 0 0 1\r\n", "m.obj");
   ASSERT_TRUE(parts.ok()) << parts.error();
   EXPECT_EQ(parts.value()[0].name, "a");
   EXPECT_EQ(parts.value()[0].points.size(), 4u);

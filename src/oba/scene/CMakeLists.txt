@@ -2,7 +2,9 @@ add_library(oba_scene STATIC
   diagnostics.cpp
   json_document.cpp
   field_reader.cpp
+  mesh_part.cpp
   obj_file.cpp
+  stl_file.cpp
   shape_reader.cpp
   overlap_validation.cpp
   scene_loader.cpp)

@@ -40,6 +40,10 @@ void Diagnostics::error(std::string_view pointer, std::string_view reason) {
   lines_.push_back(printable(line));
 }
 
+void Diagnostics::warning(std::string_view pointer, std::string_view reason) {
+  warnings_.push_back({printable(pointer.empty() ? std::string_view("/") : pointer), printable(reason)});
+}
+
 void Diagnostics::error_at(std::size_t line, std::size_t column, std::string_view reason) {
   lines_.push_back(printable(file_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
                              std::string(reason)));

@@ -1,5 +1,6 @@
-// The problems found in one scene file, each located by a JSON pointer
-// (RFC 6901) or, for text that is not JSON at all, by line and column.
+// The problems found in one scene file, and the warnings about it, each
+// located by a JSON pointer (RFC 6901) or, for text that is not JSON at all,
+// by line and column.
 //
 // The loader does not stop at the first problem: a user fixing a scene wants
 // the whole list at once, the way a compiler reports every error of a file.
@@ -9,6 +10,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "oba/scene/scene_warning.h"
 
 namespace oba::scene {
 
@@ -23,14 +26,19 @@ class Diagnostics {
   // `<file>:<line>:<column>: <reason>` (both 1-based).
   void error_at(std::size_t line, std::size_t column, std::string_view reason);
 
+  // A warning at `pointer` (escaped as errors are): the scene still loads.
+  void warning(std::string_view pointer, std::string_view reason);
+
   bool empty() const { return lines_.empty(); }
   std::size_t count() const { return lines_.size(); }
   // Every problem, one per line, in the order found.
   std::string message() const;
+  const std::vector<SceneWarning>& warnings() const { return warnings_; }
 
  private:
   std::string file_;
   std::vector<std::string> lines_;
+  std::vector<SceneWarning> warnings_;
 };
 
 // The pointer of a member or element below `parent`, escaping '~' and '/'

@@ -493,18 +493,18 @@ class SceneReader {
 
 }  // namespace
 
-Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
-                              const std::string& display_name) {
+Result<LoadedScene> read_scene_text(std::string_view json, const std::filesystem::path& base_dir,
+                                    const std::string& display_name) {
   Diagnostics d(display_name);
   const std::optional<Json> root = scene::parse_json(json, d);
   if (!root || !d.empty()) return Error{d.message()};
   SceneReader reader(d, base_dir);
   std::optional<World> world = reader.read(*root, std::filesystem::path(display_name).stem().string());
   if (!world) return Error{d.message()};
-  return std::move(*world);
+  return LoadedScene{std::move(*world), d.warnings()};
 }
 
-Result<World> load_scene_file(const std::filesystem::path& path) {
+Result<LoadedScene> read_scene_file(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
@@ -514,7 +514,23 @@ Result<World> load_scene_file(const std::filesystem::path& path) {
   if (!in) return Error{name + ": cannot be opened"};
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) return Error{name + ": read error"};
-  return load_scene_text(text, path.parent_path(), name);
+  return read_scene_text(text, path.parent_path(), name);
+}
+
+namespace {
+
+Result<World> world_of(Result<LoadedScene> loaded) {
+  if (!loaded) return Error{loaded.error()};
+  return std::move(loaded).value().world;
+}
+
+}  // namespace
+
+Result<World> load_scene_file(const std::filesystem::path& path) { return world_of(read_scene_file(path)); }
+
+Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
+                              const std::string& display_name) {
+  return world_of(read_scene_text(json, base_dir, display_name));
 }
 
 }  // namespace oba

@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "oba/scene/scene_warning.h"
 #include "oba/util/result.h"
 #include "oba/world/world.h"
 
@@ -20,12 +22,23 @@ namespace oba {
 // The most bodies a scene may have, generated copies included.
 inline constexpr int kMaxSceneBodies = 100000;
 
+// A scene that loads, and the warnings about it (in the order found).
+struct LoadedScene {
+  World world;
+  std::vector<SceneWarning> warnings;
+};
+
 // Reads the file at `path`; mesh files are resolved against its folder and
 // messages name the file as `path` spells it.
-Result<World> load_scene_file(const std::filesystem::path& path);
+Result<LoadedScene> read_scene_file(const std::filesystem::path& path);
 
 // Reads a scene from `json`; relative mesh paths are resolved against
 // `base_dir`, and messages name the scene `display_name`.
+Result<LoadedScene> read_scene_text(std::string_view json, const std::filesystem::path& base_dir,
+                                    const std::string& display_name = "scene");
+
+// The same, for callers that show no warnings (tests, benchmarks): the world alone.
+Result<World> load_scene_file(const std::filesystem::path& path);
 Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
                               const std::string& display_name = "scene");
 

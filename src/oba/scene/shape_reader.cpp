@@ -1,17 +1,25 @@
 #include "oba/scene/shape_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
 #include "oba/scene/field_reader.h"
+#include "oba/geometry/mass_properties.h"
 #include "oba/scene/obj_file.h"
+#include "oba/scene/stl_file.h"
 
 namespace oba::scene {
 namespace {
 
-constexpr std::string_view kTypes[] = {"box", "prism", "sphere", "hull", "obj", "compound"};
-enum Type { kBox, kPrism, kSphere, kHull, kObj, kCompound };
+constexpr std::string_view kTypes[] = {"box", "prism", "sphere", "hull", "obj", "stl", "compound"};
+enum Type { kBox, kPrism, kSphere, kHull, kObj, kStl, kCompound };
+
+// A hull this much larger than the faces' own volume is a part that is not
+// convex: beyond the rounding of a convex mesh's written coordinates, and
+// small against the mass a real hollow adds.
+constexpr double kNonConvexTolerance = 1e-3;
 
 std::string type_list() {
   std::string all;
@@ -32,7 +40,8 @@ std::vector<std::string_view> allowed_keys(Type type, bool top_level) {
     case kPrism: keys.insert(keys.end(), {"sides", "radius", "half_height"}); break;
     case kSphere: keys.push_back("radius"); break;
     case kHull: keys.push_back("points"); break;
-    case kObj: keys.insert(keys.end(), {"file", "scale"}); break;
+    case kObj:
+    case kStl: keys.insert(keys.end(), {"file", "scale"}); break;
     case kCompound: keys.push_back("parts"); break;
   }
   return keys;
@@ -55,31 +64,59 @@ bool add_hull(const std::vector<Vec3>& points, const Pose& pose, const std::stri
   return true;
 }
 
-bool read_obj_parts(const ObjectReader& r, const Pose& pose, const std::filesystem::path& base_dir,
-                    std::vector<ConvexPart>& parts) {
+std::string volume_text(double cubic_metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g m³", cubic_metres);
+  return text;
+}
+
+// Warns when the hull of `part` (just added, `scale` applied) is larger than
+// the volume its faces enclose: the part is not convex, and the simulation
+// gives it the hull's volume and mass.
+void warn_if_not_convex(const MeshPart& part, double scale, const ConvexPart& hull, const std::string& pointer,
+                        const std::string& label, Diagnostics& d) {
+  if (!part.enclosed_volume) return;
+  const double mesh = *part.enclosed_volume * scale * scale * scale;
+  const double added = polyhedron_moments(hull.polyhedron).volume - mesh;
+  if (!(added > kNonConvexTolerance * mesh)) return;
+  char percent[32];
+  std::snprintf(percent, sizeof percent, "%.1f%%", 100.0 * added / mesh);
+  d.warning(pointer, label + " is not convex: it is simulated as its convex hull, which adds " + volume_text(added) +
+                         " (" + percent + ") to its " + volume_text(mesh) +
+                         " and as much mass; split it into convex parts (objects or groups in an OBJ file, solids "
+                         "in an STL file; docs/scene-format.md, Mesh files)");
+}
+
+// The parts of a mesh file: an OBJ file (`type` "obj") or an STL file ("stl").
+bool read_mesh_parts(const ObjectReader& r, Type type, const Pose& pose, const std::filesystem::path& base_dir,
+                     std::vector<ConvexPart>& parts) {
   Diagnostics& d = r.diagnostics();
   const std::optional<std::string> file = r.string("file");
   const double scale = r.number_or("scale", 1.0, Range::kPositive);
   if (!file) return false;
+  const char* format = type == kObj ? "OBJ" : "STL";
   if (file->empty()) {
-    d.error(r.pointer("file"), "must name an OBJ file, got \"\"");
+    d.error(r.pointer("file"), std::string("must name an ") + format + " file, got \"\"");
     return false;
   }
   const std::filesystem::path path = base_dir / *file;
-  Result<std::vector<ObjPart>> obj = read_obj_file(path, path.string());
-  if (!obj) {
-    d.error(r.pointer("file"), obj.error());
+  Result<std::vector<MeshPart>> mesh = type == kObj ? read_obj_file(path, path.string())
+                                                   : read_stl_file(path, path.string());
+  if (!mesh) {
+    d.error(r.pointer("file"), mesh.error());
     return false;
   }
-  if (obj.value().size() > static_cast<size_t>(kMaxShapeParts)) {
-    d.error(r.pointer("file"), path.string() + ": " + std::to_string(obj.value().size()) +
+  if (mesh.value().size() > static_cast<size_t>(kMaxShapeParts)) {
+    d.error(r.pointer("file"), path.string() + ": " + std::to_string(mesh.value().size()) +
                                    " parts is more than the " + std::to_string(kMaxShapeParts) +
                                    " a shape may have");
     return false;
   }
   bool ok = true;
-  for (ObjPart& part : obj.value()) {
-    const std::string what = path.string() + ": part '" + part.name + "' (line " + std::to_string(part.line) + "): ";
+  for (MeshPart& part : mesh.value()) {
+    const std::string label = path.string() + ": part '" + part.name + "'" +
+                              (part.line > 0 ? " (line " + std::to_string(part.line) + ")" : "");
+    const std::string what = label + ": ";
     bool in_range = true;
     for (Vec3& p : part.points) {
       p *= scale;
@@ -90,7 +127,11 @@ bool read_obj_parts(const ObjectReader& r, const Pose& pose, const std::filesyst
       ok = false;
       continue;
     }
-    ok = add_hull(part.points, pose, r.pointer("file"), what, d, parts) && ok;
+    if (add_hull(part.points, pose, r.pointer("file"), what, d, parts)) {
+      warn_if_not_convex(part, scale, parts.back(), r.pointer("file"), label, d);
+    } else {
+      ok = false;
+    }
   }
   return ok;
 }
@@ -174,7 +215,8 @@ bool read_parts(const Json& value, const std::string& pointer, const std::filesy
       return add_hull(cloud, pose, r.pointer("points"), "", d, parts);
     }
     case kObj:
-      return read_obj_parts(r, pose, base_dir, parts) && d.count() == before;
+    case kStl:
+      return read_mesh_parts(r, static_cast<Type>(type), pose, base_dir, parts) && d.count() == before;
     case kCompound: {
       const Json* list = r.get("parts", true);
       if (list == nullptr || !check_array(*list, r.pointer("parts"), d)) return false;
