@@ -1,11 +1,13 @@
 // Renders one frame of an output folder to a PNG, without a display.
 //
-//   node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H] [--see-through]
+//   node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H] [--static MODE]
 //
 // Serves DIR as `oba view` does, opens the viewer in headless Chromium with
-// ?still=1 (the 3D view alone, at W×H pixels) at scene frame K, waits for the
-// frame to be drawn and saves a screenshot; --see-through draws static
-// bodies faintly (the viewer's "see-through static"). `oba render` runs it.
+// ?still=1 (the 3D view alone, at W×H pixels, its camera fitted to the moving
+// bodies at that frame) at scene frame K, waits for the frame to be drawn
+// and saves a screenshot; --static auto|see-through|opaque|hidden says how
+// static bodies are drawn (the viewer's "static" menu; auto by default:
+// faintly where they hide a moving body). `oba render` runs it.
 //
 // Exit codes follow src/cli/commands.h: 0 written, 1 the browser failed,
 // 2 bad command line, 3 the folder, its animation.glb or the frame is unusable.
@@ -19,19 +21,18 @@ function fail(code, text) {
   process.exit(code);
 }
 
-const options = { width: 1280, height: 720, seeThrough: false };
+const options = { width: 1280, height: 720, static: 'auto' };
 const args = process.argv.slice(2);
 for (let i = 0; i < args.length; ++i) {
-  if (args[i] === '--see-through') {
-    options.seeThrough = true;
-    continue;
-  }
   const key = args[i].replace(/^--/, '');
-  if (!['dir', 'frame', 'out', 'width', 'height'].includes(key) || i + 1 >= args.length) {
+  if (!['dir', 'frame', 'out', 'width', 'height', 'static'].includes(key) || i + 1 >= args.length) {
     fail(2, `unknown or incomplete argument ${args[i]}\n` +
-      'usage: node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H] [--see-through]');
+      'usage: node render.mjs --dir DIR --frame K --out FILE.png [--width W] [--height H] [--static MODE]');
   }
   options[key] = args[++i];
+}
+if (!['auto', 'see-through', 'opaque', 'hidden'].includes(options.static)) {
+  fail(2, `--static must be auto, see-through, opaque or hidden, not ${options.static}`);
 }
 for (const key of ['dir', 'frame', 'out']) if (options[key] === undefined) fail(2, `--${key} is required`);
 const frame = Number(options.frame);
@@ -54,7 +55,7 @@ try {
   browser = await launch({ width, height });
   const pageErrors = [];
   browser.page.on('pageerror', (e) => pageErrors.push(e.message));
-  await browser.page.goto(`${url}?still=1&frame=${frame}${options.seeThrough ? '&seethrough=1' : ''}`);
+  await browser.page.goto(`${url}?still=1&frame=${frame}&static=${options.static}`);
   await browser.page.waitForFunction(() => window.oba && window.oba.state !== 'loading', null, { timeout: 60000 });
   const state = await browser.page.evaluate(() => ({ state: window.oba.state, error: window.oba.error }));
   if (state.state !== 'ready') {

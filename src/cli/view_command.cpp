@@ -1,6 +1,6 @@
 // oba view DIR [--port P]: serves an output folder of `oba run` and the web
 // viewer on http://127.0.0.1:P/ until Ctrl-C.
-// oba render DIR --frame K --out FILE.png [--width W --height H] [--see-through]:
+// oba render DIR --frame K --out FILE.png [--width W --height H] [--static MODE | --see-through]:
 // a still of frame K drawn by the same viewer in headless Chromium.
 //
 // Both run a Node.js script of viewer/ (serve.mjs, render.mjs; docs/viewer.md):
@@ -140,6 +140,7 @@ struct RenderOptions {
   std::string out;
   int width = 1280;
   int height = 720;
+  std::string static_mode = "auto";
   bool see_through = false;
 };
 
@@ -149,8 +150,8 @@ int render(const RenderOptions& opt) {
   if (viewer.empty()) return kExitFailure;
   std::vector<std::string> args = {"--dir",   opt.dir,   "--frame", std::to_string(opt.frame),
                                    "--out",   opt.out,   "--width", std::to_string(opt.width),
-                                   "--height", std::to_string(opt.height)};
-  if (opt.see_through) args.push_back("--see-through");
+                                   "--height", std::to_string(opt.height),
+                                   "--static", opt.see_through ? std::string("see-through") : opt.static_mode};
   return run_node(viewer / "render.mjs", args, kExitInterrupted);
 }
 
@@ -176,7 +177,13 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", opt->out, "PNG file to write")->required();
   cmd->add_option("--width", opt->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
   cmd->add_option("--height", opt->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
-  cmd->add_flag("--see-through", opt->see_through, "Draw static bodies (floors, walls) faintly, to show what they hide");
+  CLI::Option* mode =
+      cmd->add_option("--static", opt->static_mode,
+                      "How static bodies (floors, walls) are drawn: auto (faintly where they hide a moving body), "
+                      "see-through (all faintly), opaque, hidden")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"auto", "see-through", "opaque", "hidden"}));
+  cmd->add_flag("--see-through", opt->see_through, "The same as --static see-through")->excludes(mode);
   cmd->callback([opt, &exit_code] { exit_code = render(*opt); });
 }
 

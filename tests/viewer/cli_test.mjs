@@ -4,7 +4,7 @@
 //
 // OBA is the oba executable, DIR an output folder of `oba run`. Checks that
 // `oba render` writes a PNG of the size asked for, different for two frames
-// and with --see-through,
+// and with --see-through (all static bodies faint, not only those in front),
 // and refuses a missing folder, a frame outside the run and a missing --out
 // with the exit codes of docs/cli.md; and that `oba view` serves the viewer
 // and the folder's files on 127.0.0.1 only (nothing outside the folder), and
@@ -97,6 +97,9 @@ await check('oba render refuses what it cannot draw, with the documented exit co
   assert.match(r.stderr, /no animation\.glb/);
   r = run('render', dir, '--frame', '0');
   assert.equal(r.status, 2, r.stderr);
+  r = run('render', dir, '--frame', '0', '--out', out, '--static', 'glass');
+  assert.equal(r.status, 2, r.stderr);
+  assert.match(r.stderr, /--static/);
 });
 
 await check('oba view serves the viewer and the folder on localhost, and stops on Ctrl-C', async () => {

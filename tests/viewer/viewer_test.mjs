@@ -280,6 +280,32 @@ await check('hovering a body names it and gives its position at the frame', asyn
   assert.ok(!(await label.isVisible()) || !(await label.textContent()).startsWith(match[1]), 'the label stays off the body');
 });
 
+await check('the plot shows energy and the time of each stage, and reads them out at the frame', async () => {
+  // The columns of stats.csv the plot shows, with their labels and units (docs/viewer.md).
+  const plotted = [['contacts', 'contacts', 1], ['close_pairs', 'close pairs', 1], ['qps', 'QPs', 1],
+    ['seconds', 'ms per frame', 1000], ['position_seconds', 'position ms', 1000],
+    ['momentum_seconds', 'momentum ms', 1000], ['acceleration_seconds', 'acceleration ms', 1000],
+    ['rd_seconds', 'RD ms', 1000], ['kinetic_energy', 'kinetic energy J', 1], ['potential_energy', 'potential energy J', 1]];
+  const rows = csvRows(path.join(dir, 'stats.csv'));
+  const present = plotted.filter(([column]) => column in rows[0]);
+  for (const column of ['kinetic_energy', 'potential_energy', 'position_seconds', 'momentum_seconds', 'acceleration_seconds']) {
+    assert.ok(present.some(([c]) => c === column), `stats.csv has no ${column} column`);
+  }
+  const legend = await page.locator('.u-legend .u-series .u-label').allTextContents();
+  assert.deepEqual(legend.slice(1), present.map(([, label]) => label), 'the plot\'s legend');
+  const row = rows[Math.floor(rows.length / 2)];
+  const frame = Number(row.frame);
+  await page.locator('#scrub').fill(String(trajectoryFrames.indexOf(frame)));
+  const { readout } = await expectFrame(frame);
+  for (const [column, label, factor] of present) {
+    const m = new RegExp(`(?:: |, )${label} (-?[0-9.e+-]+)(?:,|$)`).exec(readout);
+    assert.ok(m, `the readout "${readout}" has no ${label}`);
+    const expected = Number(row[column]) * factor;
+    assert.ok(Math.abs(Number(m[1]) - expected) <= 5e-3 * Math.abs(expected) + 1e-12,
+      `${label} reads ${m[1]}, stats.csv has ${expected}`);
+  }
+});
+
 await check('scrubbing moves the frame counter and the stats cursor; two frames differ', async () => {
   const k = Math.round((firstFrame + lastFrame) * 0.7);
   await page.locator('#scrub').fill(String(trajectoryFrames.indexOf(k)));
@@ -380,18 +406,24 @@ await check('contact points and normals: as many as contacts.csv has, and they t
   assert.deepEqual(again.thumb, on.thumb, 'showing them again restores the picture');
 });
 
-await check('static bodies can be drawn see-through, and back', async () => {
+await check('static bodies can be drawn see-through, hidden, opaque, and back', async () => {
   const moved = new Set((gltf.animations ?? []).flatMap((a) => a.channels.map((c) => c.target.node)));
   const statics = gltf.nodes.filter((n, i) => n.mesh !== undefined && !moved.has(i));
   assert.ok(statics.length > 0, 'the folder has no static body');
+  assert.equal(await page.locator('#static-mode').inputValue(), 'auto', 'the first view draws static bodies in auto mode');
   await page.locator('#scrub').fill('0');
+  await page.locator('#static-mode').selectOption('opaque');
   const opaque = await analyse(await viewportShot());
-  await page.locator('#see-through').check();
+  await page.locator('#static-mode').selectOption('see-through');
   const faint = await analyse(await viewportShot());
   assert.ok(thumbDifference(opaque, faint) > 0.005, 'see-through static bodies change nothing on screen');
-  await page.locator('#see-through').uncheck();
+  await page.locator('#static-mode').selectOption('hidden');
+  const hidden = await analyse(await viewportShot());
+  assert.ok(thumbDifference(opaque, hidden) > 0.005, 'hidden static bodies change nothing on screen');
+  await page.locator('#static-mode').selectOption('opaque');
   const again = await analyse(await viewportShot());
-  assert.deepEqual(again.thumb, opaque.thumb, 'unchecked, the picture is as before');
+  assert.deepEqual(again.thumb, opaque.thumb, 'opaque again, the picture is as before');
+  await page.locator('#static-mode').selectOption('auto');
 });
 
 // Folders with one file spoilt: the viewer must say what is wrong.

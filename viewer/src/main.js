@@ -3,12 +3,13 @@
 // statistics plot together.
 //
 // URL parameters: frame=K shows scene frame K first; still=1 shows the canvas
-// alone (what `oba render` screenshots); seethrough=1 draws static bodies
-// faintly. window.oba exposes the state for
+// alone (what `oba render` screenshots), its camera fitted to the moving
+// bodies at that frame; static=auto|see-through|opaque|hidden says how static
+// bodies are drawn (seethrough=1 is static=see-through). window.oba exposes the state for
 // render.mjs and the tests: state ('loading' | 'ready' | 'error' | 'empty'),
 // frame (the scene frame on show), index (its key), frameCount, frameRate,
 // playing, contactsShown, messages ({kind, text}), and setFrame(frame),
-// play(), pause().
+// play(), pause(), setLayer(layer) (SceneView.setLayer, for the tests).
 import { SceneView } from './scene_view.js';
 import { StatsChart } from './stats_chart.js';
 import { Player } from './player.js';
@@ -112,6 +113,7 @@ api.setFrame = (frame) => {
   return true;
 };
 api.play = () => player.play();
+api.setLayer = (layer) => view?.setLayer(layer);
 api.pause = () => player.pause();
 
 // --- Controls -------------------------------------------------------------
@@ -124,9 +126,11 @@ $('scrub').oninput = (e) => { player.pause(); player.seek(Number(e.target.value)
 $('speed').onchange = (e) => { player.speed = Number(e.target.value); if (player.playing) player.restartClock(); };
 const updateContactToggles = () => view?.setContactVisibility({ points: $('show-points').checked, normals: $('show-normals').checked });
 $('show-points').onchange = updateContactToggles;
-$('see-through').checked = params.get('seethrough') === '1';
-$('see-through').onchange = () => view?.setStaticSeeThrough($('see-through').checked);
-view?.setStaticSeeThrough($('see-through').checked);
+const STATIC_MODES = ['auto', 'see-through', 'opaque', 'hidden'];
+const askedMode = params.get('seethrough') === '1' ? 'see-through' : params.get('static');
+$('static-mode').value = STATIC_MODES.includes(askedMode) ? askedMode : 'auto';
+$('static-mode').onchange = () => view?.setStaticMode($('static-mode').value);
+view?.setStaticMode($('static-mode').value);
 $('show-normals').onchange = updateContactToggles;
 window.addEventListener('keydown', (e) => {
   if (e.target instanceof HTMLInputElement && e.target.type !== 'range' && e.target.type !== 'checkbox') return;
@@ -199,6 +203,8 @@ async function show(files, sourceLabel) {
     fatal(`Frame ${wanted} is not in the animation: it has frames ${view.frameNumber(0)} to ${view.frameNumber(info.frames - 1)}.`);
     return;
   }
+  // A still frames the bodies where they are at its frame.
+  if (still) view.frameCamera(view.frameIndex);
   // Ready once the frame has been drawn on screen.
   requestAnimationFrame(() => requestAnimationFrame(() => { api.state = 'ready'; }));
 }

@@ -30,6 +30,13 @@ export class SceneView {
     this.camera.up.set(0, 1, 0);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.addEventListener('change', () => this.render());
+    // Which walls hide the bodies depends on where the camera is.
+    this.controls.addEventListener('end', () => {
+      if ((this.staticMode ?? 'auto') === 'auto') {
+        this.updateStaticLook();
+        this.render();
+      }
+    });
 
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x606070, 1.6));
     this.sun = new THREE.DirectionalLight(0xffffff, 2.2);
@@ -116,20 +123,25 @@ export class SceneView {
       : this.keyTimes.length > 1 ? 1 / (this.keyTimes[1] - this.keyTimes[0]) : 0;
     this.frameNumbers = Array.from(this.keyTimes, (t) => (this.frameRate > 0 ? Math.round(t * this.frameRate) : 0));
 
-    // Static bodies are the ones the animation does not move. Their materials
-    // are their own copies (glTF materials are shared by colour), so that
-    // making them see-through leaves moving bodies of the same colour alone.
+    // Moving bodies are the ones the animation moves (dynamic and animated);
+    // static bodies are the rest. Static materials are their own copies (glTF
+    // materials are shared by colour), so that making a wall see-through
+    // leaves moving bodies of the same colour alone.
     const moved = new Set((clip?.tracks ?? []).map((t) => t.name.split('.')[0]));
-    this.staticMaterials = [];
-    for (const body of this.model.children) {
-      if (moved.has(body.name)) continue;
-      body.traverse((o) => {
+    const bodies = this.model.children.filter((node) => node.isMesh || node.children.length > 0);
+    this.movingBodies = bodies.filter((node) => moved.has(node.name));
+    this.staticBodies = bodies.filter((node) => !moved.has(node.name)).map((node) => {
+      const meshes = [];
+      node.traverse((o) => {
         if (!o.isMesh) return;
         o.material = o.material.clone();
-        this.staticMaterials.push(o.material);
+        meshes.push(o);
       });
-    }
-    this.setStaticSeeThrough(this.staticSeeThrough ?? false);
+      return { node, meshes, hides: false };
+    });
+    this.staticMeshes = this.staticBodies.flatMap((b) => b.meshes);
+    this.originalMaterials = new Map();
+    this.applyLayer();
 
     this.showFrame(0);
     this.frameCamera();
@@ -149,6 +161,7 @@ export class SceneView {
     this.frameIndex = Math.max(0, Math.min(this.keyTimes.length - 1, k));
     this.setPose(this.frameIndex);
     this.updateContacts();
+    if ((this.staticMode ?? 'auto') === 'auto') this.updateStaticLook();
     this.render();
   }
 
@@ -160,22 +173,36 @@ export class SceneView {
     this.mixer.update(0);
   }
 
-  // The bodies' bounding box at key k.
+  // The bounding box of the moving bodies at key k (of all bodies when none
+  // moves, as in a scene of static bodies alone).
   boundsAt(k) {
     this.setPose(k);
     this.model.updateMatrixWorld(true);
-    return new THREE.Box3().expandByObject(this.model);
+    const box = new THREE.Box3();
+    for (const node of this.movingBodies.length > 0 ? this.movingBodies : this.model.children) box.expandByObject(node);
+    return box;
   }
 
-  // Camera, grid and shadow box sized to the bodies at the first and last
-  // frames, or at the first alone when the last is much larger (bodies flung
-  // far away): the scene as set up should not shrink to a few pixels.
-  frameCamera() {
-    const first = this.boundsAt(0);
-    const both = first.clone().union(this.boundsAt(this.keyTimes.length - 1));
-    const radius0 = first.getSize(new THREE.Vector3()).length();
-    const box = both.getSize(new THREE.Vector3()).length() <= 2 * radius0 ? both : first;
-    this.setPose(this.frameIndex);
+  // Camera, grid and shadow box fitted to the moving bodies: a floor or a
+  // shaft many times their size should not shrink them to a few pixels.
+  // With `frame` (a key), to the bodies at that key, as a still wants it;
+  // otherwise to where they go over the whole animation (up to 60 keys
+  // sampled evenly), or to the first key alone when that is more than twice
+  // as large, as when bodies fly off: the scene as set up should stay in view.
+  frameCamera(frame) {
+    let box;
+    if (frame !== undefined) {
+      box = this.boundsAt(frame);
+    } else {
+      const first = this.boundsAt(0);
+      const all = first.clone();
+      const last = this.keyTimes.length - 1;
+      const samples = Math.min(last, 60);
+      for (let i = 1; i <= samples; ++i) all.union(this.boundsAt(Math.round((i * last) / samples)));
+      const diagonal = (b) => b.getSize(new THREE.Vector3()).length();
+      box = diagonal(all) <= 2 * diagonal(first) ? all : first;
+    }
+    this.setPose(this.frameIndex ?? 0);
     const size = box.getSize(new THREE.Vector3());
     const center = box.getCenter(new THREE.Vector3());
     const radius = Math.max(0.5 * size.length(), 1e-3);
@@ -192,13 +219,14 @@ export class SceneView {
     this.grid.position.set(Math.round(center.x / cell) * cell, -Math.round(center.z / cell) * cell, 1e-3 * extent);
     this.sceneFrame.add(this.grid);
 
-    // Looking from the front right, above: scene direction (1, -1.6, 0.9).
+    // Looking from the front right, above: scene direction (1, -1.6, 0.9),
+    // from as near as keeps every corner of the box inside the view, with a
+    // margin of a tenth of the view on each side.
     const dir = new THREE.Vector3(1, 0.9, 1.6).normalize();
-    // A sphere fit, a little closer: the bounding sphere of a box is loose.
-    const distance = (0.8 * radius) / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2));
+    const distance = this.fitDistance(box, center, dir, 0.8);
     this.camera.position.copy(center).addScaledVector(dir, distance);
-    this.camera.near = distance / 100;
-    this.camera.far = distance * 10;
+    this.camera.near = Math.max(distance - 2 * radius, distance / 100);
+    this.camera.far = (distance + radius) * 20;
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(center);
     this.controls.update();
@@ -213,7 +241,28 @@ export class SceneView {
     s.updateProjectionMatrix();
     this.contactScale = radius * 0.08;
     this.updateContacts();
+    this.updateStaticLook();
     this.render();
+  }
+
+  // The distance along `dir` from `center` at which the camera sees all of
+  // `box` within the central `share` of the view, both ways. A corner at
+  // offset c from the centre is at depth distance − c·dir; it is in view when
+  // its offsets across and up are within depth · tan(half angle) · share.
+  fitDistance(box, center, dir, share) {
+    const up = new THREE.Vector3(0, 1, 0);
+    const right = new THREE.Vector3().crossVectors(up, dir).normalize();
+    const across = new THREE.Vector3().crossVectors(dir, right);
+    const tanV = Math.tan(THREE.MathUtils.degToRad(this.camera.fov / 2)) * share;
+    const tanH = tanV * this.camera.aspect;
+    let distance = 1e-3;
+    for (let i = 0; i < 8; ++i) {
+      const corner = new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y,
+        i & 4 ? box.max.z : box.min.z).sub(center);
+      const depth = corner.dot(dir);
+      distance = Math.max(distance, Math.abs(corner.dot(right)) / tanH + depth, Math.abs(corner.dot(across)) / tanV + depth);
+    }
+    return distance;
   }
 
   // contacts: the parsed contacts.csv table, or null to remove them.
@@ -247,16 +296,94 @@ export class SceneView {
     this.render();
   }
 
-  // Draws static bodies (floors, walls, a shaft) faintly, to see what they hide.
-  setStaticSeeThrough(on) {
-    this.staticSeeThrough = on;
-    for (const m of this.staticMaterials ?? []) {
-      m.transparent = on;
-      m.opacity = on ? 0.2 : 1;
-      m.depthWrite = !on;
-      m.needsUpdate = true;
-    }
+  // How static bodies (floors, walls, a shaft) are drawn: 'auto' draws faintly
+  // those that hide part of a moving body from the camera, and the others
+  // solid; 'see-through' draws all of them faintly, 'opaque' all solid,
+  // 'hidden' none.
+  setStaticMode(mode) {
+    this.staticMode = mode;
+    this.updateStaticLook();
     this.render();
+  }
+
+  // The static bodies in front of a moving body: rays from the camera to
+  // points of each moving body (its centre, and its box's corners pulled half
+  // way in) that meet a static body first. Up to 250 moving bodies are looked
+  // at, evenly spread, so that a pile of a thousand stays quick.
+  findHidingBodies() {
+    if (!this.model) return;
+    for (const b of this.staticBodies) b.hides = false;
+    if (this.staticMeshes.length === 0 || this.movingBodies.length === 0) return;
+    this.model.updateMatrixWorld(true);
+    this.hideRaycaster ??= new THREE.Raycaster();
+    const ray = this.hideRaycaster;
+    const eye = this.camera.position;
+    const bodyOf = new Map();
+    for (const b of this.staticBodies) for (const m of b.meshes) bodyOf.set(m, b);
+    const step = Math.max(1, Math.ceil(this.movingBodies.length / 250));
+    const box = new THREE.Box3();
+    const center = new THREE.Vector3();
+    const target = new THREE.Vector3();
+    for (let i = 0; i < this.movingBodies.length; i += step) {
+      box.setFromObject(this.movingBodies[i]);
+      box.getCenter(center);
+      for (let k = 0; k < 9; ++k) {
+        target.copy(center);
+        if (k < 8) {
+          target.lerp(new THREE.Vector3(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y,
+            k & 4 ? box.max.z : box.min.z), 0.5);
+        }
+        const reach = target.distanceTo(eye);
+        ray.set(eye, target.clone().sub(eye).normalize());
+        ray.far = reach;
+        for (const hit of ray.intersectObjects(this.staticMeshes, false)) bodyOf.get(hit.object).hides = true;
+      }
+    }
+  }
+
+  updateStaticLook() {
+    const mode = this.staticMode ?? 'auto';
+    if (mode === 'auto') this.findHidingBodies();
+    for (const b of this.staticBodies ?? []) {
+      b.node.visible = mode !== 'hidden' && this.layer !== 'moving-mask';
+      const faint = mode === 'see-through' || (mode === 'auto' && b.hides);
+      for (const mesh of b.meshes) {
+        const m = mesh.material;
+        m.transparent = faint;
+        m.opacity = faint ? 0.2 : 1;
+        m.depthWrite = !faint;
+        m.needsUpdate = true;
+        // A faint wall casts no shadow: it would darken what it no longer hides.
+        mesh.castShadow = !faint;
+      }
+    }
+  }
+
+  // What is drawn, for the tests of framing (tests/viewer/still_coverage.mjs):
+  // 'all' (the normal view); 'moving-mask', the moving bodies alone in flat
+  // white on black; 'without-moving', everything but the moving bodies.
+  setLayer(layer) {
+    this.layer = layer;
+    this.applyLayer();
+    this.render();
+  }
+
+  applyLayer() {
+    if (!this.model) return;
+    const mask = this.layer === 'moving-mask';
+    this.scene.background = new THREE.Color(mask ? 0x000000 : 0xe8ecf0);
+    if (this.grid) this.grid.visible = !mask;
+    this.sceneFrame.visible = !mask;
+    this.maskMaterial ??= new THREE.MeshBasicMaterial({ color: 0xffffff });
+    for (const node of this.movingBodies) {
+      node.visible = this.layer !== 'without-moving';
+      node.traverse((o) => {
+        if (!o.isMesh) return;
+        if (!this.originalMaterials.has(o)) this.originalMaterials.set(o, o.material);
+        o.material = mask ? this.maskMaterial : this.originalMaterials.get(o);
+      });
+    }
+    this.updateStaticLook();
   }
 
   setContactVisibility({ points, normals }) {

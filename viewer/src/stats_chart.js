@@ -1,6 +1,8 @@
 // The per-frame statistics of stats.csv, plotted against the frame with a
 // cursor at the frame on show: contacts, close pairs and QPs on the left axis
-// (counts), milliseconds per frame on the right.
+// (counts); milliseconds per frame and per stage (position, momentum,
+// acceleration, retroactive detection) and the dynamic bodies' kinetic and
+// potential energy on two axes on the right.
 import uPlot from 'uplot';
 
 // Plotted series: column of stats.csv, label, colour, scale, and the factor
@@ -10,7 +12,17 @@ const SERIES = [
   { column: 'close_pairs', label: 'close pairs', stroke: '#2f6fd0', scale: 'count', factor: 1 },
   { column: 'qps', label: 'QPs', stroke: '#2a9a50', scale: 'count', factor: 1 },
   { column: 'seconds', label: 'ms per frame', stroke: '#8a5a00', scale: 'ms', factor: 1000 },
+  { column: 'position_seconds', label: 'position ms', stroke: '#c08a20', scale: 'ms', factor: 1000, dash: [4, 3] },
+  { column: 'momentum_seconds', label: 'momentum ms', stroke: '#a0522d', scale: 'ms', factor: 1000, dash: [4, 3] },
+  { column: 'acceleration_seconds', label: 'acceleration ms', stroke: '#6b4c9a', scale: 'ms', factor: 1000, dash: [4, 3] },
+  { column: 'rd_seconds', label: 'RD ms', stroke: '#707070', scale: 'ms', factor: 1000, dash: [4, 3] },
+  { column: 'kinetic_energy', label: 'kinetic energy J', stroke: '#e0402a', scale: 'J', factor: 1 },
+  { column: 'potential_energy', label: 'potential energy J', stroke: '#1a9a9a', scale: 'J', factor: 1 },
 ];
+
+// Units of the right-hand axes, and the significant digits of their readout.
+const RIGHT_AXES = { ms: 'ms', J: 'J' };
+const DIGITS = { ms: 3, J: 4 };
 
 export class StatsChart {
   constructor(container, readout) {
@@ -41,9 +53,11 @@ export class StatsChart {
       axes: [
         { label: 'frame' },
         { scale: 'count', label: 'count' },
-        ...(present.some((s) => s.scale === 'ms') ? [{ scale: 'ms', side: 1, label: 'ms', grid: { show: false } }] : []),
+        ...Object.entries(RIGHT_AXES).filter(([scale]) => present.some((s) => s.scale === scale))
+          .map(([scale, label]) => ({ scale, side: 1, label, grid: { show: false } })),
       ],
-      series: [{ label: 'frame' }, ...present.map((s) => ({ label: s.label, stroke: s.stroke, scale: s.scale, width: 1.5 }))],
+      series: [{ label: 'frame' },
+        ...present.map((s) => ({ label: s.label, stroke: s.stroke, scale: s.scale, width: 1.5, dash: s.dash }))],
       cursor: { drag: { x: false, y: false } },
       legend: { show: true, live: true },
       // The scales are settled only when the plot draws: place the cursor then.
@@ -90,8 +104,9 @@ export class StatsChart {
     }
     const parts = this.series.map((s, i) => {
       const v = this.values[i][row];
-      // Milliseconds to 3 significant digits: a small scene's frame takes microseconds.
-      return `${s.label} ${s.scale === 'ms' ? Number(v.toPrecision(3)) : v}`;
+      // Times to 3 significant digits (a small scene's frame takes
+      // microseconds), energies to 4; counts as they are.
+      return `${s.label} ${DIGITS[s.scale] ? Number(v.toPrecision(DIGITS[s.scale])) : v}`;
     });
     this.readout.textContent = `frame ${frame}: ${parts.join(', ')}`;
   }
