@@ -16,6 +16,7 @@ packages=(
   chromium               # headless browser of `oba render` and the viewer tests (tests/viewer)
   blender python3-numpy  # the Blender import test; its glTF importer needs numpy
   gnuplot-nox            # the efficiency plot (Figure 9) of tools/scenes/figure9.gp
+  python3-jsonschema     # checks docs/scene.schema.json against the scenes and the loader (tests/scene)
 )
 
 missing=()
