@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -227,6 +228,32 @@ TEST(MeshFile, MalformedStlSaysWhereAndWhy) {
   Result<LoadedScene> loaded = load_with_shape({{"type", "stl"}, {"file", "broken.stl"}});
   ASSERT_FALSE(loaded.ok());
   EXPECT_THAT(loaded.error(), HasSubstr("t.json:/shapes/2/file: " + dir() + "/broken.stl: binary STL cut short"));
+}
+
+TEST(MeshFile, DamagedStlLoadsOrFailsWithItsName) {
+  // Seeded byte flips and cuts of both forms: never a crash, and every error
+  // names the file.
+  const std::string inputs[] = {ascii_stl({{"cube", cube()}, {"roof", roof()}}), binary_stl(roof())};
+  std::mt19937_64 rng(20240601);
+  int failed = 0;
+  for (int i = 0; i < 400; ++i) {
+    std::string bytes = inputs[i % 2];
+    if (i % 4 < 2) {
+      bytes.resize(std::uniform_int_distribution<size_t>(0, bytes.size())(rng));
+    } else {
+      for (int k = 0; k < 4; ++k) {
+        bytes[std::uniform_int_distribution<size_t>(0, bytes.size() - 1)(rng)] = static_cast<char>(rng() & 0xff);
+      }
+    }
+    Result<std::vector<scene::MeshPart>> parts = scene::parse_stl(bytes, "m.stl");
+    if (parts.ok()) {
+      for (const scene::MeshPart& part : parts.value()) EXPECT_FALSE(part.points.empty());
+    } else {
+      ++failed;
+      EXPECT_EQ(parts.error().rfind("m.stl", 0), 0u) << parts.error();
+    }
+  }
+  EXPECT_GT(failed, 100);
 }
 
 // An L-shaped block, 1 × 0.4 × 1.2 m, as one closed surface: its profile in

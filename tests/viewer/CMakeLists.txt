@@ -36,7 +36,7 @@ if(TARGET oba)
   # (1000 spheres, 6-14 s a still in software WebGL) and the Robot (300
   # bodies) are slow to draw without a GPU: they run with the long tests.
   add_test(NAME viewer_first_look COMMAND ${require} node -- node ${here}/still_coverage.mjs $<TARGET_FILE:oba>
-           stack:3:0 stack:3 cubejam:3 wall:3 jacks:3 pendulum:3 hybrid:3)
+           stack:3:0 stack:3 stack:3:0:view cubejam:3 cubejam:3:0:view wall:3 jacks:3 pendulum:3 hybrid:3)
   set_tests_properties(viewer_first_look PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RESOURCE_LOCK chromium)
   add_test(NAME viewer_first_look_long COMMAND ${require} node -- node ${here}/still_coverage.mjs $<TARGET_FILE:oba>
            hourglass:1 robot:2)

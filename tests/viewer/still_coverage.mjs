@@ -1,11 +1,13 @@
 // The first look at every bundled scene: the default still (what `oba render
 // DIR --frame K` draws) shows the moving bodies, framed and not hidden.
 //
-//   node still_coverage.mjs OBA SCENE:FRAMES[:K] ...
+//   node still_coverage.mjs OBA SCENE:FRAMES[:K[:view]] ...
 //
 // For each scene, `oba run scenes/SCENE.json --frames FRAMES` into a scratch
 // folder, then the viewer's still of frame K (default: FRAMES) is drawn three
-// times with the same camera, in one headless Chromium: as is, with the
+// times with the same camera, in one headless Chromium (with `view`, the
+// viewer's first view at frame K instead of the still: the whole page, its
+// camera fitted to the whole run): as is, with the
 // moving bodies alone in flat white on black (layer moving-mask) and with
 // everything but the moving bodies (layer without-moving). From these:
 //   coverage: the share of the picture the moving bodies cover (mask pixels);
@@ -54,9 +56,9 @@ const browser = await launch({ width, height });
 const pageErrors = [];
 browser.page.on('pageerror', (e) => pageErrors.push(e.message));
 
-// Opens the still of `frame`, as render.mjs does.
-async function open(url, frame) {
-  await browser.page.goto(`${url}?still=1&frame=${frame}`);
+// Opens the still of `frame`, as render.mjs does, or the viewer at that frame.
+async function open(url, frame, still) {
+  await browser.page.goto(`${url}?frame=${frame}${still ? '&still=1' : ''}`);
   await browser.page.waitForFunction(() => window.oba && window.oba.state !== 'loading', null, { timeout: 90000 });
   const state = await browser.page.evaluate(() => window.oba.state);
   assert.equal(state, 'ready', `the viewer is ${state}: ${pageErrors.join('; ')}`);
@@ -106,10 +108,11 @@ function measure(still, mask, without) {
 
 let failed = false;
 for (const spec of specs) {
-  const [scene, framesText, stillText] = spec.split(':');
+  const [scene, framesText, stillText, kind] = spec.split(':');
   const frames = Number(framesText);
   const frame = stillText === undefined ? frames : Number(stillText);
-  const dir = path.join(scratch, `${scene}-${frame}`);
+  const still = kind !== 'view';
+  const dir = path.join(scratch, `${scene}-${frame}-${kind}`);
   try {
     const run = spawnSync(oba, ['run', path.join(source, 'scenes', `${scene}.json`), '--frames', String(frames),
       '--out', dir, '--quiet'], { encoding: 'utf8', timeout: 300000 });
@@ -117,17 +120,17 @@ for (const spec of specs) {
     const { server, url } = await startServer({ dataDir: dir });
     let m;
     try {
-      await open(url, frame);
-      const still = await pixels('all');
+      await open(url, frame, still);
+      const shot = await pixels('all');
       const mask = await pixels('moving-mask');
       const without = await pixels('without-moving');
-      assert.equal(still.rgba.length, width * height * 4, 'the still has the page size');
-      m = measure(still, mask, without);
+      if (still) assert.equal(shot.rgba.length, width * height * 4, 'the still has the page size');
+      m = measure(shot, mask, without);
     } finally {
       server.close();
       server.closeAllConnections();
     }
-    const line = `${scene} frame ${frame}: moving bodies cover ${(100 * m.coverage).toFixed(1)}% of the still ` +
+    const line = `${scene} frame ${frame}${still ? '' : ' (viewer)'}: moving bodies cover ${(100 * m.coverage).toFixed(1)}% of the still ` +
       `and span ${(100 * m.span).toFixed(0)}% of its width or height, ${(100 * m.visible).toFixed(1)}% of them seen, ` +
       `${m.border} pixels on the border`;
     assert.ok(m.coverage >= kMinCoverage, `${line}: less than ${100 * kMinCoverage}% covered`);
