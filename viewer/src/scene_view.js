@@ -32,7 +32,7 @@ export class SceneView {
     this.controls.addEventListener('change', () => this.render());
     // Which walls hide the bodies depends on where the camera is.
     this.controls.addEventListener('end', () => {
-      if ((this.staticMode ?? 'auto') === 'auto') {
+      if (this.staticMode === 'auto') {
         this.updateStaticLook();
         this.render();
       }
@@ -51,6 +51,8 @@ export class SceneView {
     this.showContactPoints = true;
     this.showContactNormals = true;
 
+    this.staticMode = 'auto';  // setStaticMode
+    this.layer = 'all';        // setLayer
     this.model = null;
     this.mixer = null;
     this.keyTimes = new Float32Array([0]);
@@ -161,7 +163,7 @@ export class SceneView {
     this.frameIndex = Math.max(0, Math.min(this.keyTimes.length - 1, k));
     this.setPose(this.frameIndex);
     this.updateContacts();
-    if ((this.staticMode ?? 'auto') === 'auto') this.updateStaticLook();
+    if (this.staticMode === 'auto') this.updateStaticLook();
     this.render();
   }
 
@@ -342,7 +344,7 @@ export class SceneView {
   }
 
   updateStaticLook() {
-    const mode = this.staticMode ?? 'auto';
+    const mode = this.staticMode;
     if (mode === 'auto') this.findHidingBodies();
     for (const b of this.staticBodies ?? []) {
       b.node.visible = mode !== 'hidden' && this.layer !== 'moving-mask';
@@ -372,7 +374,6 @@ export class SceneView {
     if (!this.model) return;
     const mask = this.layer === 'moving-mask';
     this.scene.background = new THREE.Color(mask ? 0x000000 : 0xe8ecf0);
-    if (this.grid) this.grid.visible = !mask;
     this.sceneFrame.visible = !mask;
     this.maskMaterial ??= new THREE.MeshBasicMaterial({ color: 0xffffff });
     for (const node of this.movingBodies) {
