@@ -5,8 +5,8 @@
 #include <numbers>
 #include <vector>
 
-#include "oba/scene/field_reader.h"
 #include "oba/geometry/mass_properties.h"
+#include "oba/scene/field_reader.h"
 #include "oba/scene/obj_file.h"
 #include "oba/scene/stl_file.h"
 
