@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "scene_warnings.h"
 #include "oba/scene/scene_loader.h"
 
 namespace oba::cli {
@@ -37,7 +38,7 @@ MassProperties mass_of(const World& w, const Body& b) {
 
 nlohmann::ordered_json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-nlohmann::ordered_json info_json(const World& w, const std::string& path) {
+nlohmann::ordered_json info_json(const World& w, const std::vector<SceneWarning>& warnings, const std::string& path) {
   const SimulationSettings& s = w.settings;
   const SolverSettings& v = s.solver;
   nlohmann::ordered_json solver = {
@@ -68,8 +69,7 @@ nlohmann::ordered_json info_json(const World& w, const std::string& path) {
                         {"joints", w.joints.size()},
                         {"paths", w.paths.size()},
                         {"events", w.events.size()},
-                        // None yet; there for readers of this output (as in validate --json).
-                        {"warnings", nlohmann::ordered_json::array()}};
+                        {"warnings", warnings_json(warnings)}};
   for (const Material& m : w.materials) {
     out["materials"].push_back(
         {{"name", m.name}, {"friction", m.friction}, {"restitution", m.restitution}, {"density", m.density}});
@@ -125,17 +125,20 @@ void print_table(const World& w, const std::string& path) {
 }
 
 int info(const InfoOptions& opt) {
-  Result<World> loaded = load_scene_file(opt.scene);
+  Result<LoadedScene> loaded = read_scene_file(opt.scene);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;
   }
+  const LoadedScene& scene = loaded.value();
   if (opt.json) {
     // Names come from the file: replace what is not UTF-8 rather than throw.
-    std::cout << info_json(loaded.value(), opt.scene).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+    std::cout << info_json(scene.world, scene.warnings, opt.scene)
+                     .dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
               << "\n";
   } else {
-    print_table(loaded.value(), opt.scene);
+    print_scene_warnings(opt.scene, scene.warnings);
+    print_table(scene.world, opt.scene);
   }
   return kExitOk;
 }

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "scene_warnings.h"
 #include "oba/scene/scene_loader.h"
 
 namespace oba::cli {
@@ -39,12 +40,11 @@ int validate(const ValidateOptions& opt) {
     if (check.world) out["bodies"] = check.world->bodies.size();
     out["errors"] = nlohmann::ordered_json::array();
     for (const scene::Problem& p : check.errors) out["errors"].push_back(problem_json(p));
-    // The loader reports no warnings yet; the key is there so that readers
-    // of this output need not change when it does.
-    out["warnings"] = nlohmann::ordered_json::array();
+    out["warnings"] = warnings_json(check.warnings);
     // Names and keys come from the file: replace what is not UTF-8 rather than throw.
     std::cout << out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   } else if (check.world) {
+    print_scene_warnings(opt.scene, check.warnings);
     std::printf("%s: valid (%zu bodies)\n", opt.scene.c_str(), check.world->bodies.size());
   } else {
     std::fprintf(stderr, "%s\n", check.message.c_str());

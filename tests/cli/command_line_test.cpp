@@ -252,7 +252,7 @@ TEST(Validate, RefusesAHugeSceneFileAtOnce) {
   EXPECT_EQ(o.code, 3);
   EXPECT_EQ(o.err, huge.string() +
                        ": 2147483648 bytes is more than the 64 MiB a scene file may have (large meshes belong in OBJ "
-                       "files)\n");
+                       "or STL files)\n");
   fs::remove(huge);
 }
 

@@ -312,7 +312,7 @@ TEST(SceneErrors, FileAboveTheSizeLimitIsRefusedUnread) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_FALSE(w.ok());
     EXPECT_EQ(w.error(), path.string() + ": " + std::to_string(size) +
-                             " bytes is more than the 64 MiB a scene file may have (large meshes belong in OBJ files)");
+                             " bytes is more than the 64 MiB a scene file may have (large meshes belong in OBJ or STL files)");
     EXPECT_LT(seconds, 1.0);
   }
   std::filesystem::remove(path);

@@ -35,6 +35,10 @@ void Diagnostics::error(std::string_view pointer, std::string_view reason) {
   problems_.push_back(Problem{std::string(pointer), 0, 0, std::string(reason)});
 }
 
+void Diagnostics::warning(std::string_view pointer, std::string_view reason) {
+  warnings_.push_back({printable(pointer.empty() ? std::string_view("/") : pointer), printable(reason)});
+}
+
 void Diagnostics::error_at(std::size_t line, std::size_t column, std::string_view reason) {
   problems_.push_back(Problem{std::nullopt, line, column, std::string(reason)});
 }

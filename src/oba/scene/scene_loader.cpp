@@ -502,12 +502,12 @@ std::optional<World> read_scene(std::string_view json, const std::filesystem::pa
 
 }  // namespace
 
-Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
-                              const std::string& display_name) {
+Result<LoadedScene> read_scene_text(std::string_view json, const std::filesystem::path& base_dir,
+                                    const std::string& display_name) {
   Diagnostics d(display_name);
   std::optional<World> world = read_scene(json, base_dir, d, display_name);
   if (!world) return Error{d.message()};
-  return std::move(*world);
+  return LoadedScene{std::move(*world), d.warnings()};
 }
 
 SceneCheck check_scene_file(const std::filesystem::path& path) {
@@ -522,7 +522,7 @@ SceneCheck check_scene_file(const std::filesystem::path& path) {
     d.error_in_file("cannot read its size: " + ec.message());
   } else if (size > kMaxSceneBytes) {
     d.error_in_file(std::to_string(size) + " bytes is more than the " + std::to_string(kMaxSceneBytes >> 20) +
-                    " MiB a scene file may have (large meshes belong in OBJ files)");
+                    " MiB a scene file may have (large meshes belong in OBJ or STL files)");
   } else if (std::ifstream in(path, std::ios::binary); !in) {
     d.error_in_file("cannot be opened");
   } else {
@@ -534,14 +534,31 @@ SceneCheck check_scene_file(const std::filesystem::path& path) {
     }
   }
   check.errors = d.problems();
+  check.warnings = d.warnings();
   check.message = d.message();
   return check;
 }
 
-Result<World> load_scene_file(const std::filesystem::path& path) {
+Result<LoadedScene> read_scene_file(const std::filesystem::path& path) {
   SceneCheck check = check_scene_file(path);
   if (!check.world) return Error{check.message};
-  return std::move(*check.world);
+  return LoadedScene{std::move(*check.world), std::move(check.warnings)};
+}
+
+namespace {
+
+Result<World> world_of(Result<LoadedScene> loaded) {
+  if (!loaded) return Error{loaded.error()};
+  return std::move(loaded).value().world;
+}
+
+}  // namespace
+
+Result<World> load_scene_file(const std::filesystem::path& path) { return world_of(read_scene_file(path)); }
+
+Result<World> load_scene_text(std::string_view json, const std::filesystem::path& base_dir,
+                              const std::string& display_name) {
+  return world_of(read_scene_text(json, base_dir, display_name));
 }
 
 }  // namespace oba
