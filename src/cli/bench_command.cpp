@@ -78,6 +78,7 @@ struct BenchOptions {
   std::string release;  // "EVERY:COUNT", empty: every body from the start
   std::string qp_log;
   std::string out = "out/bench";
+  std::optional<int> c_max;  // overrides the scenes' solver.hybrid.c_max
   bool quiet = false;
 };
 
@@ -160,6 +161,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   Result<World> loaded = load_scene_file(scene_path(scene));
   if (!loaded.ok()) return Error{loaded.error()};
   World world = std::move(loaded).value();
+  if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
   Release release;
   if (!opt.release.empty()) {
     if (!parse_release(opt.release, release)) return Error{"--release: expected EVERY:COUNT, got '" + opt.release + "'"};
@@ -342,6 +344,10 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                   "EVERY:COUNT: hold the dynamic bodies back and drop COUNT of them every EVERY frames, "
                   "1 m above the highest (the efficiency experiment: 10:9)");
   cmd->add_option("--qp-log", opt->qp_log, "Write every QP solved (stage, size, pairs, iterations, seconds) to this CSV");
+  cmd->add_option("--c-max", opt->c_max,
+                  "Hybrid: collisions per pair of bodies and frame resolved by retroactive detection, in every "
+                  "scene (0: pure OBA; overrides the scenes' solver.hybrid.c_max)")
+      ->check(CLI::Range(0, 1000000));
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress output");
   cmd->callback([opt, &exit_code] { exit_code = bench(*opt); });
 }

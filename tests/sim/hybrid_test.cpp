@@ -83,6 +83,109 @@ TEST(Hybrid, OneCollisionPerPairBouncesTheCubeBackWithinTheFrame) {
   EXPECT_LT(scene.body().x.x(), -0.06);
 }
 
+// A cube fired along x at a static wall 1 cm thick, its centre 15 cm from
+// the wall's near face, with the Hybrid scene's settings (c_max = 1,
+// v_min = 0.5 m/s): whatever the speed, retroactive detection bounces it off
+// the wall once, and at no frame does it overlap the wall or reach past it.
+TEST(Hybrid, AFastCubeBouncesOffAThinWallAtEverySpeed) {
+  for (const double speed : {3.0, 10.0, 30.0}) {
+    World w = test::empty_world(Vec3::Zero());
+    w.settings.solver.hybrid_max_collisions = 1;
+    w.settings.solver.hybrid_min_velocity = 0.5;
+    test::add_static_box(w, Vec3(0.005, 1.0, 1.0), Vec3::Zero());
+    const int cube = test::add_box(w, Vec3::Constant(0.05), Vec3(-0.205, 0, 0));
+    Body& b = w.bodies[static_cast<size_t>(cube)];
+    b.p = b.mass * Vec3(speed, 0, 0);
+    Simulation sim(w);
+    int events = 0;
+    for (int f = 0; f < 10; ++f) {
+      sim.step();
+      for (const RetroactiveCollision& c : sim.retroactive_detection().collisions()) {
+        ++events;
+        EXPECT_NEAR(c.normal_velocity_before, -speed, 1e-9 * speed) << speed << " m/s";
+        EXPECT_NEAR(c.normal_velocity_after, 0.3 * speed, 1e-6 * speed) << speed << " m/s";
+      }
+      const Body& now = w.bodies[static_cast<size_t>(cube)];
+      EXPECT_TRUE(collision::find_overlaps(w, 1e-6).empty()) << speed << " m/s, frame " << f;
+      EXPECT_LE(now.x.x(), -0.055 + 1e-6) << speed << " m/s, frame " << f;
+    }
+    EXPECT_EQ(events, 1) << speed << " m/s";
+    EXPECT_NEAR(w.bodies[static_cast<size_t>(cube)].velocity().x(), -0.3 * speed, 1e-6 * speed) << speed << " m/s";
+  }
+}
+
+TEST(Hybrid, ATouchingPairThatApproachesFastIsStillRetroactiveDetections) {
+  // The cube rests 0.1 mm from the wall (in contact: closer than δ) and moves
+  // into it at 5 m/s. A resting or sliding pair is left to OBA; this one
+  // closes faster than v_min, so RD bounces it at once.
+  World w = test::empty_world(Vec3::Zero());
+  w.settings.solver.hybrid_max_collisions = 1;
+  w.settings.solver.hybrid_min_velocity = 0.5;
+  test::add_static_box(w, Vec3(0.005, 1.0, 1.0), Vec3::Zero());
+  const int cube = test::add_box(w, Vec3::Constant(0.05), Vec3(-0.0551, 0, 0));
+  Body& b = w.bodies[static_cast<size_t>(cube)];
+  b.p = b.mass * Vec3(5.0, 0, 0);
+  Simulation sim(w);
+  sim.step();
+  const RetroactiveDetection& rd = sim.retroactive_detection();
+  ASSERT_EQ(rd.collisions().size(), 1u);
+  EXPECT_LT(rd.collisions()[0].time, 1e-4);
+  EXPECT_NEAR(rd.collisions()[0].normal_velocity_before, -5.0, 1e-2);  // δ/4 short of contact
+  EXPECT_NEAR(rd.collisions()[0].normal_velocity_after, -0.3 * rd.collisions()[0].normal_velocity_before, 1e-6);
+  EXPECT_EQ(rd.stats().resting_pairs, 0);
+  EXPECT_TRUE(collision::find_overlaps(w, 1e-6).empty());
+  EXPECT_LE(w.bodies[static_cast<size_t>(cube)].x.x(), -0.055 + 1e-6);
+}
+
+// A cube in a slot between two static walls 2 cm thick, without gravity;
+// `clearance` is the gap on each side. drive() has it slide along the slot
+// at 1 m/s and spin about the walls' normal at 10 rad/s (the position update
+// stops a wedged cube, and RD's work is decided by the frame's start).
+struct Slot {
+  World world = test::empty_world(Vec3::Zero());
+  int cube = -1;
+  explicit Slot(double clearance) {
+    world.settings.solver.hybrid_max_collisions = 1;
+    world.settings.solver.hybrid_min_velocity = 0.5;
+    const double wall = 0.05 + clearance + 0.01;  // the walls' centres
+    test::add_static_box(world, Vec3(0.01, 1.2, 0.3), Vec3(-wall, 0, 0));
+    test::add_static_box(world, Vec3(0.01, 1.2, 0.3), Vec3(wall, 0, 0));
+    cube = test::add_box(world, Vec3::Constant(0.05), Vec3(0, -0.5, 0));
+  }
+  void drive() {
+    Body& b = world.bodies[static_cast<size_t>(cube)];
+    b.p = b.mass * Vec3(0, 1.0, 0);
+    b.l = b.inertia_world() * Vec3(10.0, 0, 0);
+  }
+};
+
+TEST(Hybrid, AWedgedCubeCostsNoMoreStepsThanAFreeOne) {
+  // Wedged: 0.1 mm from both walls, in contact. Its rotation bound (0.9 m/s
+  // at its corners) is above v_min, so the search of each wall pair would
+  // step by a fraction of 0.1 mm at a time (hundreds of steps a frame); as
+  // a sliding contact it is the position update's and costs one step a
+  // pair. Free: 1 cm from both walls, a few steps a pair.
+  Slot wedged(1e-4);
+  Slot free(1e-2);
+  Simulation a(wedged.world);
+  Simulation b(free.world);
+  for (int f = 0; f < 5; ++f) {
+    wedged.drive();
+    free.drive();
+    a.step();
+    b.step();
+    const RetroactiveStats& ws = a.retroactive_detection().stats();
+    const RetroactiveStats& fs = b.retroactive_detection().stats();
+    EXPECT_EQ(ws.pairs, 2) << "frame " << f;
+    EXPECT_EQ(fs.pairs, 2) << "frame " << f;
+    EXPECT_GT(fs.steps, 0) << "frame " << f;
+    EXPECT_LE(ws.steps, fs.steps) << "frame " << f;
+    EXPECT_EQ(ws.resting_pairs, 2) << "frame " << f;
+    EXPECT_EQ(ws.events + fs.events, 0) << "frame " << f;
+    EXPECT_TRUE(collision::find_overlaps(wedged.world, 1e-6).empty()) << "frame " << f;
+  }
+}
+
 TEST(Hybrid, PureRetroactiveDetectionBouncesByTheRestitutionLawAtEveryBounce) {
   // A ball between a floor and a ceiling 0.3 m apart (less its diameter),
   // without gravity, fast enough to bounce up to three times in a frame:

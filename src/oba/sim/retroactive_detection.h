@@ -16,15 +16,25 @@
 //
 // Decisions where the paper is silent (docs/hybrid.md):
 // - Time of contact: conservative advancement along the separating plane's
-//   normal n. The gap min_B n·q − max_A n·q is a lower bound of the distance
-//   for any fixed n, and it shrinks no faster than
-//     μ = max(0, −n·Δv) + max(0, −n·Δa)(T − t) + ω̄_A r_A + ω̄_B r_B
-//   over the rest of the frame (ω̄ bounds |ω| there, r is the part's reach
-//   from its body's centre of mass). Stepping by (d − δ/2)/μ never lets the
-//   gap fall below δ/2; the contact time is the first step whose distance is
-//   below δ = ½ contact_tolerance, so the contact points at that moment are
-//   those of section 3.2's rule. A pair that starts closer than δ (it has
-//   just collided) waits for its distance to halve first.
+//   normal n. The gap g = min_B n·q − max_A n·q is a lower bound of the
+//   distance for any fixed n. Translation moves it by exactly
+//   n·(Δv s + ½ Δa s²) (both centres of mass follow their parabolas), and
+//   rotation moves each support point along n by at most ω̄ r per second
+//   (ω̄ bounds |ω| there, r is the part's reach from its body's centre of
+//   mass), so
+//     g(t + s) ≥ g(t) + n·Δv s + ½ n·Δa s² − (ω̄_A r_A + ω̄_B r_B) s.
+//   Each step goes to the first root of the right-hand side less δ/2, so the
+//   gap never falls below δ/2; the contact time is the first step whose
+//   distance is below δ = ½ contact_tolerance, so the contact points at that
+//   moment are those of section 3.2's rule. No root before the frame time:
+//   the pair cannot touch in this frame and its search ends. A pair that
+//   starts closer than δ (it has just collided) waits for its distance to
+//   halve first.
+// - A pair in resting, sliding or rolling contact (closer than δ at the
+//   start of its search, its contact points closing along n slower than
+//   v_min, with what n·Δa adds until the frame time) is the position
+//   update's for the frame, as collide() would make it: a collision there
+//   is slower than v_min.
 // - RD sees dynamic bodies against dynamic and static ones. Animated bodies
 //   (paths need not be physical, nor their speed between keys bounded) and
 //   bodies with joints are left to the OBA position update, which handles
@@ -34,10 +44,14 @@
 //   re-check at the time it reached, so one grazing pair cannot stall the
 //   others; after 1,000,000 narrow-phase queries in one frame RD stops with a
 //   warning and every remaining pair is left to OBA.
+// - Memory: parts, pairs (with their narrow-phase caches) and the maps
+//   between them live across frames and are rebuilt only when the bodies or
+//   their shapes change; per frame, only the counts are cleared.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <ranges>
 #include <unordered_map>
 #include <vector>
 
@@ -62,11 +76,18 @@ struct RetroactiveCollision {
   double normal_velocity_after = 0.0;
 };
 
+// Where one run's work went: a search is one call of the contact-time search
+// of a pair of parts (up to 64 steps), a step one narrow-phase query in it.
 struct RetroactiveStats {
-  int events = 0;          // collisions resolved by an impulse
-  int blinded_pairs = 0;   // pairs of bodies that stopped seeing each other
-  int queries = 0;         // narrow-phase queries of the contact-time search
-  int warnings = 0;        // the query budget ran out
+  int events = 0;           // collisions resolved by an impulse
+  int blinded_pairs = 0;    // pairs of bodies that stopped seeing each other
+  int searches = 0;         // contact-time searches (first ones and re-checks)
+  int steps = 0;            // conservative-advancement steps of those searches
+  int most_pair_steps = 0;  // the most steps one pair of parts took
+  int resting_pairs = 0;    // searches that found the pair in resting or sliding contact
+  int pairs = 0;            // pairs of parts searched at least once
+  int queries = 0;          // narrow-phase queries: the steps and the collisions' own
+  int warnings = 0;         // the query budget ran out
   double seconds = 0.0;
 };
 
@@ -83,6 +104,12 @@ class RetroactiveDetection {
 
   // The collisions of the last run, in the order they were resolved.
   const std::vector<RetroactiveCollision>& collisions() const { return collisions_; }
+  // The statistics of the last run.
+  const RetroactiveStats& stats() const { return stats_; }
+
+  // Forgets the parts and pairs kept from earlier frames (bodies were added
+  // or removed); the next run builds them anew.
+  void reset() { layout_.clear(); }
 
   void set_log(QpLog* log) { momentum_.set_log(log); }
 
@@ -94,6 +121,8 @@ class RetroactiveDetection {
   };
   struct Pair {
     int part_a = -1, part_b = -1;  // indices into parts_, part_a's body < part_b's
+    int bodies = -1;               // index into collided_
+    int steps = 0;                 // this frame's
     collision::PairCache cache;
   };
   // A pair's next contact (or, when `recheck`, the time its search reached).
@@ -105,18 +134,33 @@ class RetroactiveDetection {
     // Earliest first; ties in pair order, so the run is deterministic.
     bool operator>(const Event& o) const { return time != o.time ? time > o.time : pair > o.pair; }
   };
+  // A pair's two parts at one time, and their separating plane.
+  struct PlacedPair {
+    std::array<collision::PlacedPart, 2> parts;  // part_a's first
+    collision::SeparatingPlane plane;
+  };
 
+  // Builds parts_ anew, and forgets the pairs, when the bodies or their
+  // shapes differ from the last run's.
+  void update_layout(const World& world);
+  // Body i's parts: [first_part_[i], first_part_[i + 1]) in parts_.
+  auto parts_of(int body) const {
+    return std::views::iota(first_part_[static_cast<size_t>(body)], first_part_[static_cast<size_t>(body) + 1]);
+  }
   Pose pose_at(const World& world, int body, double t) const;
-  // The pair's two parts (part_a's first) at time t on their free
-  // trajectories; a body already advanced to t is at its own pose.
-  std::array<collision::PlacedPart, 2> placed_at(const World& world, const Pair& pair, double t) const;
-  collision::SeparatingPlane plane_at(const World& world, Pair& pair, double t);
+  // The pair at time t on the bodies' free trajectories (a body already
+  // advanced to t is at its own pose); one narrow-phase query.
+  PlacedPair place(const World& world, Pair& pair, double t);
   void sweep(const World& world, int body);
   void schedule(const World& world, int pair, double t0);
   // Reschedules every pair of `body` from t0, except those with `skip`.
   void schedule_body(const World& world, int body, double t0, int skip);
+  // Whether RD may look at two parts at all (bodies that take part, not the
+  // same, not both static).
+  bool candidates(const World& world, int part_a, int part_b) const;
   int pair_of(int part_a, int part_b);
-  bool sees(const World& world, int part_a, int part_b) const;
+  // Whether the pair's bodies still see each other this frame.
+  bool sees(int pair) const { return collided_[static_cast<size_t>(pairs_[static_cast<size_t>(pair)].bodies)] >= 0; }
   struct BodyState {
     Vec3 x, p, l;
     Quat q;
@@ -126,18 +170,26 @@ class RetroactiveDetection {
   void restore(World& world, int body, const BodyState& s);
   // Moves a dynamic body along its free trajectory to time t.
   void advance(World& world, int body, double t);
-  void collide(World& world, const Event& e, RetroactiveStats& stats);
-  // Velocity and acceleration of a body's centre of mass at time t.
+  void collide(World& world, const Event& e);
+  // Velocity of a body's centre of mass at time t.
   Vec3 velocity_at(const Body& b, int body, double t) const;
+  // Velocity at time t of the point of `body` at world position q.
+  Vec3 point_velocity_at(const World& world, int body, double t, const Vec3& q) const;
+  // How fast the pair's closest points and contact points approach along
+  // their normals at time t (0 if none does).
+  double contact_closing_speed(const World& world, const PlacedPair& placed, double t);
 
   MomentumUpdate momentum_;
+  // Kept across frames (update_layout): the shape of every body, the parts
+  // and pairs of parts, and the maps to the pairs and pairs of bodies.
+  std::vector<int> layout_;
   std::vector<Part> parts_;
-  // Per body, its first entry in parts_, then parts_.size(): body i's parts
-  // are [first_part_[i], first_part_[i + 1]).
-  std::vector<int> first_part_;
+  std::vector<int> first_part_;  // per body, then parts_.size()
   std::vector<Pair> pairs_;
-  std::unordered_map<std::uint64_t, int> pair_index_;  // part indices → pairs_
-  std::unordered_map<std::uint64_t, int> collided_;    // body pair → collisions this frame (−1: blind)
+  std::unordered_map<std::uint64_t, int> pair_index_;   // part indices → pairs_
+  std::unordered_map<std::uint64_t, int> body_pairs_;   // body indices → collided_
+  // Per frame, cleared at its start.
+  std::vector<int> collided_;  // per pair of bodies: collisions this frame (−1: blind)
   std::vector<double> body_time_;
   std::vector<std::uint32_t> version_;
   std::vector<double> omega_bound_;  // per body: |ω| over the rest of the frame
@@ -149,9 +201,9 @@ class RetroactiveDetection {
   std::vector<collision::Contact> contacts_;
   collision::NarrowPhaseScratch scratch_;
   collision::ContactScratch contact_scratch_;
+  RetroactiveStats stats_;
   double frame_end_ = 0.0;
   double delta_ = 0.0;
-  int queries_ = 0;
   bool out_of_budget_ = false;
 };
 

@@ -47,7 +47,10 @@ class Simulation {
   // Drops every cache that carries over between frames, so that the next
   // frame computes what a simulation started from the current world would
   // (what a resumed run does).
-  void reset_caches() { position_.reset_caches(); }
+  void reset_caches() {
+    position_.reset_caches();
+    retroactive_.reset();
+  }
 
  private:
   void apply_scripted_events();
