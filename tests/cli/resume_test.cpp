@@ -1,7 +1,7 @@
 // `oba run --checkpoint-every` and `oba run --resume`: a run stopped part-way
 // (and cut mid-line, as a kill leaves it) and resumed produces the same
 // trajectory, statistics (but for wall-clock times) and animation, byte for
-// byte, as a run that never stopped. Also `oba bench` on a short run.
+// byte, as a run that never stopped. Also `oba bench` on short runs.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -79,6 +79,29 @@ TEST(Bench, PrintsTable2ColumnsBesideThePapers) {
   // The paper's Stack: 6.6 close pairs, 29 collisions, 25.7 contacts, 600 frames, 0.9 s.
   EXPECT_NE(csv.find(",6.6,29,25.7,600,0.9,3,0\n"), std::string::npos) << csv;
   EXPECT_NE(slurp(dir / "bench.md").find("| stack | 10 (10) |"), std::string::npos);
+}
+
+// The rd_seconds column (the 14th) of the scene's row of bench.csv.
+double rd_seconds(const fs::path& dir) {
+  std::istringstream rows(slurp(dir / "bench.csv"));
+  std::string line;
+  std::getline(rows, line);  // the header
+  std::getline(rows, line);
+  std::istringstream cells(line);
+  std::string cell;
+  for (int c = 0; c < 14; ++c) std::getline(cells, cell, ',');
+  return std::stod(cell);
+}
+
+TEST(Bench, CMaxOverridesTheScenesHybridSettings) {
+  // The Hybrid scene runs retroactive detection (c_max = 1); --c-max 0 is
+  // the same scene in pure OBA, without it.
+  const fs::path hybrid = fresh_dir("bench_hybrid"), pure = fresh_dir("bench_pure");
+  ASSERT_EQ(oba("bench hybrid -q --frames 2 --out " + hybrid.string()), 0);
+  ASSERT_EQ(oba("bench hybrid -q --frames 2 --c-max 0 --out " + pure.string()), 0);
+  EXPECT_GT(rd_seconds(hybrid), 0.0);
+  EXPECT_EQ(rd_seconds(pure), 0.0);
+  EXPECT_EQ(oba("bench hybrid -q --frames 2 --c-max -1 --out " + pure.string()), 2);
 }
 
 }  // namespace
