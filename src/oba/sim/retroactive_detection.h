@@ -84,8 +84,8 @@ struct RetroactiveStats {
   int searches = 0;         // contact-time searches (first ones and re-checks)
   int steps = 0;            // conservative-advancement steps of those searches
   int most_pair_steps = 0;  // the most steps one pair of parts took
-  int resting_pairs = 0;    // searches that found the pair in resting or sliding contact
-  int pairs = 0;            // pairs of parts searched at least once
+  int resting_pairs = 0;    // searches that found the pair in resting, sliding or rolling contact
+  int pairs = 0;            // pairs of parts that took at least one step
   int queries = 0;          // narrow-phase queries: the steps and the collisions' own
   int warnings = 0;         // the query budget ran out
   double seconds = 0.0;
