@@ -1,5 +1,6 @@
 // oba run SCENE: simulates a scene and writes the animation (.glb), the
-// trajectory and the per-frame statistics into the output folder.
+// trajectory and the per-frame statistics into the output folder, through
+// RunOutputs (src/oba/io/run_outputs.h), as the Python module does.
 //
 // With --checkpoint-every N it also writes the full state every N frames
 // (checkpoint.txt, src/oba/io/checkpoint.h); `oba run --resume DIR` rebuilds
@@ -17,13 +18,7 @@
 #include "commands.h"
 #include "interrupt.h"
 #include "oba/io/checkpoint.h"
-#include "oba/io/gltf_recorder.h"
-#include "oba/io/stats_reader.h"
-#include "oba/io/csv.h"
-#include "oba/io/stats_writer.h"
-#include "oba/io/stream_file.h"
-#include "oba/io/trajectory_reader.h"
-#include "oba/io/trajectory_writer.h"
+#include "oba/io/run_outputs.h"
 #include "oba/scene/scene_loader.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
@@ -50,90 +45,12 @@ struct RunOptions {
   std::optional<double> v_min;
 };
 
-// contacts.csv: every contact point of every frame, for the viewer
-// (docs/outputs.md): frame,body_a,body_b,px,py,pz,nx,ny,nz in scene axes.
-std::string contact_rows(const World& world, const std::vector<collision::Contact>& contacts) {
-  std::string text;
-  for (const collision::Contact& c : contacts) {
-    csv::append_integer(text, world.frame);
-    for (int body : {c.body_a, c.body_b}) {
-      text += ',';
-      csv::append_field(text, world.bodies[static_cast<size_t>(body)].name);
-    }
-    for (const Vec3* v : {&c.point, &c.n}) {
-      for (int k = 0; k < 3; ++k) {
-        text += ',';
-        csv::append_number(text, (*v)[k]);
-      }
-    }
-    text += '\n';
-  }
-  return text;
-}
-
-int fail(const std::string& what, const std::string& why, int code) {
-  std::fprintf(stderr, "oba run: %s: %s\n", what.c_str(), why.c_str());
+int fail(const std::string& why, int code) {
+  std::fprintf(stderr, "oba run: %s\n", why.c_str());
   return code;
 }
 
-// The writers of a run, open on the output folder.
-struct Outputs {
-  TrajectoryWriter trajectory;
-  StatsWriter stats;
-};
-
-// Rewrites DIR's trajectory and statistics up to the checkpoint's frame
-// (a killed run may have written later frames, which the resumed run
-// recomputes) and feeds those frames to the recorder. `world` is the scene
-// freshly loaded; it is left at the checkpoint's frame. The new files are
-// written beside the old ones and renamed over them, so a crash here loses
-// nothing.
-Result<Outputs> rebuild_outputs(const std::filesystem::path& out, const Checkpoint& cp, World& world,
-                                GltfRecorder& recorder) {
-  Result<Trajectory> old_trajectory = read_trajectory(out / "trajectory.csv");
-  if (!old_trajectory.ok()) return Error{"trajectory.csv: " + old_trajectory.error()};
-  Result<StatsTable> old_stats = read_stats(out / "stats.csv");
-  if (!old_stats.ok()) return Error{"stats.csv: " + old_stats.error()};
-  const Trajectory& t = old_trajectory.value();
-  const StatsTable& s = old_stats.value();
-  const size_t frames = static_cast<size_t>(cp.frame);
-  if (t.frames.size() < frames + 1 || s.rows.size() < frames)
-    return Error{"the outputs end before the checkpoint's frame " + std::to_string(cp.frame)};
-
-  const std::filesystem::path trajectory_tmp = out / "trajectory.csv.resume";
-  const std::filesystem::path stats_tmp = out / "stats.csv.resume";
-  auto trajectory = TrajectoryWriter::create(trajectory_tmp, world);
-  if (!trajectory.ok()) return Error{"trajectory: " + trajectory.error()};
-  auto stats = StatsWriter::create(stats_tmp, FrameStats::kColumns);
-  if (!stats.ok()) return Error{"statistics: " + stats.error()};
-  if (auto r = trajectory.value().write_frame(world); !r.ok()) return Error{"trajectory: " + r.error()};
-  for (size_t f = 1; f <= frames; ++f) {
-    const TrajectoryFrame& tf = t.frames[f];
-    if (tf.bodies.size() != world.bodies.size()) return Error{"trajectory.csv is of another scene"};
-    world.frame = tf.frame;
-    world.time = tf.time;
-    for (size_t i = 0; i < world.bodies.size(); ++i) {
-      Body& b = world.bodies[i];
-      const BodySample& x = tf.bodies[i];
-      b.x = x.x;
-      b.q = x.q;
-      b.p = x.p;
-      b.l = x.l;
-      if (!b.is_dynamic()) {
-        b.kinematic_v = x.v;
-        b.kinematic_omega = x.omega;
-      }
-    }
-    if (auto r = trajectory.value().write_frame(world); !r.ok()) return Error{"trajectory: " + r.error()};
-    if (auto r = stats.value().write_row(s.rows[f - 1]); !r.ok()) return Error{"statistics: " + r.error()};
-    recorder.add_frame(world);
-  }
-  std::error_code ec;
-  std::filesystem::rename(trajectory_tmp, out / "trajectory.csv", ec);
-  if (!ec) std::filesystem::rename(stats_tmp, out / "stats.csv", ec);
-  if (ec) return Error{ec.message()};
-  return Outputs{std::move(trajectory).value(), std::move(stats).value()};
-}
+int fail(const std::string& what, const std::string& why, int code) { return fail(what + ": " + why, code); }
 
 int run(const RunOptions& opt) {
   if (opt.resume.empty() == opt.scene.empty()) {
@@ -166,23 +83,15 @@ int run(const RunOptions& opt) {
   if (opt.v_min) world.settings.solver.hybrid_min_velocity = *opt.v_min;
   const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;
 
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) return fail(out.string(), ec.message(), kExitFailure);
-
-  GltfRecorder recorder(world);
-  std::optional<Outputs> outputs;
+  std::optional<RunOutputs> outputs;
   if (checkpoint) {
-    Result<Outputs> rebuilt = rebuild_outputs(out, *checkpoint, world, recorder);
-    if (!rebuilt.ok()) return fail("resume " + out.string(), rebuilt.error(), kExitBadInput);
-    outputs.emplace(std::move(rebuilt).value());
+    auto resumed = RunOutputs::resume(out, *checkpoint, world, FrameStats::kColumns, opt.contacts);
+    if (!resumed.ok()) return fail("resume " + out.string(), resumed.error(), kExitBadInput);
+    outputs.emplace(std::move(resumed).value());
   } else {
-    auto trajectory = TrajectoryWriter::create(out / "trajectory.csv", world);
-    if (!trajectory.ok()) return fail("trajectory", trajectory.error(), kExitFailure);
-    auto stats = StatsWriter::create(out / "stats.csv", FrameStats::kColumns);
-    if (!stats.ok()) return fail("statistics", stats.error(), kExitFailure);
-    outputs.emplace(Outputs{std::move(trajectory).value(), std::move(stats).value()});
-    if (auto r = outputs->trajectory.write_frame(world); !r.ok()) return fail("trajectory", r.error(), kExitFailure);
+    auto created = RunOutputs::create(out, world, FrameStats::kColumns, opt.contacts);
+    if (!created.ok()) return fail(created.error(), kExitFailure);
+    outputs.emplace(std::move(created).value());
   }
 
   Simulation sim(world);
@@ -190,25 +99,16 @@ int run(const RunOptions& opt) {
   if (checkpoint) {
     if (auto r = restore_checkpoint(*checkpoint, world); !r.ok()) return fail("resume", r.error(), kExitBadInput);
   }
-  const std::filesystem::path glb = out / "animation.glb";
   auto write_glb = [&]() -> bool {
-    auto r = recorder.write(glb);
-    if (!r.ok()) std::fprintf(stderr, "oba run: %s: %s\n", glb.string().c_str(), r.error().c_str());
+    auto r = outputs->write_glb();
+    if (!r.ok()) fail(r.error(), kExitFailure);
     return r.ok();
   };
   const std::string scene_abs = std::filesystem::absolute(scene).string();
 
-  std::optional<StreamFile> contacts_file;
-  if (opt.contacts) {
-    auto f = StreamFile::create(out / "contacts.csv");
-    if (!f.ok()) return fail("contacts", f.error(), kExitFailure);
-    contacts_file.emplace(std::move(f).value());
-    if (auto r = contacts_file->append("frame,body_a,body_b,px,py,pz,nx,ny,nz\n"); !r.ok()) {
-      return fail("contacts", r.error(), kExitFailure);
-    }
-  }
   QpLog qp_log;
   if (!opt.dump_qp.empty()) {
+    std::error_code ec;
     std::filesystem::create_directories(opt.dump_qp, ec);
     if (ec) return fail(opt.dump_qp, ec.message(), kExitFailure);
     qp_log.dump_dir = opt.dump_qp;
@@ -221,15 +121,7 @@ int run(const RunOptions& opt) {
   while (done < frames && !interrupt_requested()) {
     const FrameStats s = sim.step();
     ++done;
-    recorder.add_frame(world);
-    if (auto r = outputs->trajectory.write_frame(world); !r.ok()) return fail("trajectory", r.error(), kExitFailure);
-    const auto values = s.values();
-    if (auto r = outputs->stats.write_row(values); !r.ok()) return fail("statistics", r.error(), kExitFailure);
-    if (contacts_file) {
-      if (auto r = contacts_file->append(contact_rows(world, sim.contacts())); !r.ok()) {
-        return fail("contacts", r.error(), kExitFailure);
-      }
-    }
+    if (auto r = outputs->add_frame(world, s.values(), sim.contacts()); !r.ok()) return fail(r.error(), kExitFailure);
     qp_log.records.clear();  // only the dump is kept
     // Rewrite the animation now and then, so that even a killed run leaves
     // a valid .glb of its earlier frames (each write is atomic).
@@ -248,7 +140,11 @@ int run(const RunOptions& opt) {
   }
   progress.finish(done);
   if (!write_glb()) return kExitFailure;
-  if (!opt.quiet) std::fprintf(stderr, "wrote %s/{animation.glb, trajectory.csv, stats.csv}\n", out.string().c_str());
+  if (!opt.quiet) {
+    std::string files;
+    for (const std::string& name : outputs->file_names()) files += (files.empty() ? "" : ", ") + name;
+    std::fprintf(stderr, "wrote %s/{%s}\n", out.string().c_str(), files.c_str());
+  }
   if (done < frames) {
     std::fprintf(stderr, "oba run: interrupted after frame %d of %d; outputs are valid up to it\n", done, frames);
     if (checkpoint_every > 0)

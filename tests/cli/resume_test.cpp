@@ -1,7 +1,8 @@
 // `oba run --checkpoint-every` and `oba run --resume`: a run stopped part-way
 // (and cut mid-line, as a kill leaves it) and resumed produces the same
 // trajectory, statistics (but for wall-clock times) and animation, byte for
-// byte, as a run that never stopped. Also `oba bench` on a short run.
+// byte, as a run that never stopped. Also the files `oba run --contacts`
+// writes and reports, and `oba bench` on a short run.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -28,6 +29,17 @@ int oba(const std::string& args) {
   const std::string cmd = std::string(OBA_EXE) + " " + args + " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The command's standard error.
+std::string oba_stderr(const std::string& args, const fs::path& dir) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = std::string(OBA_EXE) + " " + args + " > /dev/null 2> " + err.string();
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream f(err);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 std::string slurp(const fs::path& p) {
@@ -68,6 +80,28 @@ TEST(Resume, RefusesAFolderWithoutCheckpoint) {
   const fs::path dir = fresh_dir("none");
   EXPECT_EQ(oba("run -q --resume " + dir.string()), 3);
   EXPECT_EQ(oba("run -q"), 2);  // neither a scene nor --resume
+}
+
+TEST(Run, ListsContactsCsvAmongTheFilesWritten) {
+  const fs::path dir = fresh_dir("contacts"), out = dir / "out";
+  const std::string err = oba_stderr("run " + kStack + " --frames 15 --contacts --out " + out.string(), dir);
+  EXPECT_NE(err.find("wrote " + out.string() + "/{animation.glb, trajectory.csv, stats.csv, contacts.csv}\n"),
+            std::string::npos)
+      << err;
+  // The first cube lands at frame 10, so the file has rows beyond its header.
+  EXPECT_NE(slurp(out / "contacts.csv").find("\n15,"), std::string::npos);
+}
+
+// A contacts.csv of an earlier run would be drawn by the viewer over the new run's animation.
+TEST(Run, WithoutContactsRemovesAStaleContactsCsv) {
+  const fs::path dir = fresh_dir("stale"), out = dir / "out";
+  ASSERT_EQ(oba("run " + kStack + " -q --frames 2 --contacts --out " + out.string()), 0);
+  ASSERT_TRUE(fs::exists(out / "contacts.csv"));
+  const std::string err = oba_stderr("run " + kStack + " --frames 2 --out " + out.string(), dir);
+  EXPECT_FALSE(fs::exists(out / "contacts.csv"));
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  EXPECT_NE(err.find("wrote " + out.string() + "/{animation.glb, trajectory.csv, stats.csv}\n"), std::string::npos)
+      << err;
 }
 
 TEST(Bench, PrintsTable2ColumnsBesideThePapers) {
