@@ -15,6 +15,12 @@ option(OBA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(OBA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OBA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(OBA_BUILD_PYTHON "Build the Python package (python/, docs/python.md)" ON)
+# A sanitized extension module cannot be loaded into a plain interpreter.
+if(OBA_SANITIZE)
+  set(OBA_BUILD_PYTHON OFF CACHE BOOL "Build the Python package (python/, docs/python.md)" FORCE)
+endif()
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the package is built for and tested with")
 set(OBA_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with the paper and the Maros-Meszaros QP set; tests that need it skip when it is absent")
 
@@ -28,6 +34,11 @@ pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_package(Threads REQUIRED)
+
+# The libraries go into the Python extension module, a shared object.
+if(OBA_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Flags shared by every target of the project.
 add_library(oba_options INTERFACE)
@@ -57,4 +68,8 @@ endif()
 if(OBA_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(OBA_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

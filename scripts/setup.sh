@@ -16,6 +16,11 @@ packages=(
   chromium               # headless browser of `oba render` and the viewer tests (tests/viewer)
   blender python3-numpy  # the Blender import test; its glTF importer needs numpy
   gnuplot-nox            # the efficiency plot (Figure 9) of tools/scenes/figure9.gp
+  python3-dev pybind11-dev python3-pybind11  # the Python package (python/, docs/python.md)
+  python3-pytest         # its tests
+  python3-distributed    # oba.batch on a Dask cluster (and its LocalCluster test)
+  python3-tqdm           # oba.batch's progress bar
+  python3-matplotlib     # the plot of docs/python.md's example
 )
 
 missing=()

@@ -1,0 +1,126 @@
+"""The Simulation's state through NumPy, resets, refused writes, scene errors, Ctrl-C."""
+
+import _thread
+import pickle
+import threading
+
+import numpy as np
+import pytest
+
+import oba
+from conftest import SCENES
+from random_piles import make_pile
+
+
+def stack():
+    return oba.Scene.load(SCENES / "stack.json")
+
+
+def test_state_round_trips_through_numpy():
+    sim = oba.Simulation(stack())
+    sim.step(12)
+    x, q, v, w = sim.positions, sim.orientations, sim.velocities, sim.angular_velocities
+    assert x.shape == (15, 3) and q.shape == (15, 4)
+    assert sim.body_names[sim.body_index("floor")] == "floor"
+    sim.positions, sim.orientations, sim.velocities, sim.angular_velocities = x, q, v, w
+    assert np.array_equal(sim.positions, x) and np.array_equal(sim.orientations, q)
+    # Velocities are kept as momenta (p = m v), so they come back to rounding.
+    np.testing.assert_allclose(sim.velocities, v, rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(sim.angular_velocities, w, rtol=1e-12, atol=1e-14)
+
+
+def test_a_scripted_push_moves_the_body():
+    sim = oba.Simulation(oba.Scene.from_dict(make_pile(2, bodies=4)))
+    sim.step(2)
+    box = sim.body_index("box0")  # still falling, clear of the others
+    v = sim.velocities
+    v[box] = [0.0, 0.0, 3.0]
+    sim.velocities = v
+    before = sim.positions[box, 2]
+    sim.step()
+    # 3 m/s up for 1/30 s, less gravity's 10/2 (1/30)^2 m.
+    assert sim.positions[box, 2] - before == pytest.approx(3 / 30 - 5 / 900, rel=1e-6)
+
+
+def test_reset_and_state_reproduce_a_run_bit_for_bit():
+    sim = oba.Simulation(stack())
+
+    def run(n):
+        rows = []
+        for _ in range(n):
+            sim.step()
+            rows.append(np.hstack([sim.positions, sim.orientations, sim.velocities]))
+        return np.array(rows)
+
+    first = run(14)  # the first cube lands at frame 10
+    sim.reset()
+    assert sim.frame == 0
+    assert np.array_equal(run(14), first)
+
+    mid = sim.state
+    restored = pickle.loads(pickle.dumps(mid))
+    after = run(5)
+    sim.state = restored
+    assert sim.frame == 14
+    assert np.array_equal(run(5), after)
+    assert np.array_equal(restored.positions, mid.positions)
+
+
+def test_write_that_makes_bodies_overlap_is_refused():
+    sim = oba.Simulation(oba.Scene.from_dict(make_pile(3, bodies=4)))
+    x = sim.positions
+    x[2] = x[1] + [0.05, 0.0, 0.0]
+    with pytest.raises(ValueError, match=r"positions: body 'box0' would overlap body 'box1'"):
+        sim.positions = x
+    assert not np.array_equal(sim.positions, x)  # unchanged
+    x = sim.positions
+    x[0] += 1.0  # the floor is static
+    with pytest.raises(ValueError, match="body 'floor' is static"):
+        sim.positions = x
+    with pytest.raises(ValueError, match=r"shape \(5, 3\)"):
+        sim.positions = np.zeros((4, 3))
+    q = sim.orientations
+    q[1] *= 2
+    with pytest.raises(ValueError, match="not a unit quaternion"):
+        sim.orientations = q
+
+
+def test_scene_error_carries_the_json_pointer():
+    scene = make_pile(1, bodies=2)
+    scene["bodies"][2]["velocity"] = [0, 0, "fast"]
+    del scene["bodies"][1]["material"]
+    with pytest.raises(oba.SceneError) as e:
+        oba.Scene.from_dict(scene, name="pile")
+    message = str(e.value)
+    assert "pile:/bodies/2/velocity/2:" in message
+    assert "pile:/bodies/1" in message and "material" in message
+    assert isinstance(e.value, ValueError)
+    with pytest.raises(oba.SceneError, match="no such file"):
+        oba.Scene.load(SCENES / "no-such-scene.json")
+
+
+def test_contacts_and_stats():
+    sim = oba.Simulation(stack())
+    stats = sim.step(15)
+    c = sim.contacts
+    assert stats["frame"] == 15 and stats["contacts"] == len(c["points"]) > 0
+    assert c["points"].shape == c["normals"].shape == (len(c["bodies"]), 3)
+    np.testing.assert_allclose(np.linalg.norm(c["normals"], axis=1), 1.0)
+    assert set(c["bodies"].ravel()) <= set(range(15))
+    assert list(sim.stats_history["frame"]) == list(range(1, 16))
+    assert tuple(sim.stats) == oba.STATS_COLUMNS
+
+
+def test_keyboard_interrupt_leaves_a_state_that_steps_on():
+    sim = oba.Simulation(stack())
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(10000)
+    timer.join()
+    stopped = sim.frame
+    assert 0 < stopped < 10000
+    assert len(sim.stats_history["frame"]) == stopped
+    sim.step(2)
+    assert sim.frame == stopped + 2
+    assert np.isfinite(sim.positions).all()
