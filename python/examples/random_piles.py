@@ -19,7 +19,7 @@ def make_pile(seed, bodies=8):
     """
     rng = random.Random(seed)
     cell = 0.8  # a box's circumradius is at most 0.2 * sqrt(3) < 0.4
-    side = 3
+    side = 2  # two by two: the second layer lands on the first
     boxes = []
     for i in range(bodies):
         layer, k = divmod(i, side * side)
@@ -28,8 +28,8 @@ def make_pile(seed, bodies=8):
             "name": f"box{i}",
             "shape": f"box{i}",
             "material": "wood",
-            "position": [(col - 1) * cell + rng.uniform(-0.05, 0.05),
-                         (row - 1) * cell + rng.uniform(-0.05, 0.05),
+            "position": [(col - 0.5) * cell + rng.uniform(-0.05, 0.05),
+                         (row - 0.5) * cell + rng.uniform(-0.05, 0.05),
                          0.5 + layer * cell + rng.uniform(0.0, 0.2)],
             "orientation": {"axis": [rng.uniform(-1, 1), rng.uniform(-1, 1), 1.0],
                             "degrees": rng.uniform(0, 90)},

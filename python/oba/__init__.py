@@ -11,7 +11,7 @@ import os
 
 from ._oba import STATS_COLUMNS, OutputError, Scene, SceneError, Simulation, State
 
-__all__ = ["STATS_COLUMNS", "OutputError", "Scene", "SceneError", "Simulation", "State", "as_scene", "run", "batch"]
+__all__ = ["STATS_COLUMNS", "OutputError", "Scene", "SceneError", "Simulation", "State", "as_scene", "run", "batch", "RunResult"]
 
 
 def as_scene(scene, base_dir="."):
@@ -38,4 +38,4 @@ def run(scene, frames=None, out=None, contacts=False):
     return sim
 
 
-from .batch import batch  # noqa: E402  (batch uses run above)
+from .batch import RunResult, batch  # noqa: E402  (batch uses run above)

@@ -27,19 +27,28 @@ __all__ = ["RunResult", "batch"]
 
 @dataclasses.dataclass
 class RunResult:
-    """What one run of a batch gave."""
+    """What one run of a batch gave.
 
-    index: int                    #: position in the batch
-    scene: str                    #: the scene: its file, its name, or "make_scene(seed)"
-    seed: Optional[int] = None    #: the seed it was made from, if any
-    error: Optional[str] = None   #: why it failed, None when it ran
-    frames: int = 0               #: frames completed
-    stats: Dict[str, np.ndarray] = dataclasses.field(default_factory=dict)  #: stats.csv's columns, one value per frame
-    positions: Optional[np.ndarray] = None     #: (n, 3) at the end
-    orientations: Optional[np.ndarray] = None  #: (n, 4) at the end, (w, x, y, z)
+    index: its place in the batch; scene: its file, its name, or
+    "make_scene(seed)"; seed: the seed it was made from, or None; error: why
+    it failed, None when it ran (``ok``); frames: frames completed; stats:
+    every frame's statistics, a dict of stats.csv's column names to arrays;
+    positions (n, 3), orientations (n, 4; w, x, y, z) and body_names: the
+    bodies at the end; files: output file name to path, with ``out``;
+    seconds: the run's wall-clock time.
+    """
+
+    index: int
+    scene: str
+    seed: Optional[int] = None
+    error: Optional[str] = None
+    frames: int = 0
+    stats: Dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    positions: Optional[np.ndarray] = None
+    orientations: Optional[np.ndarray] = None
     body_names: list = dataclasses.field(default_factory=list)
-    files: Dict[str, str] = dataclasses.field(default_factory=dict)  #: output file name -> path (with ``out``)
-    seconds: float = 0.0          #: wall-clock time of the run
+    files: Dict[str, str] = dataclasses.field(default_factory=dict)
+    seconds: float = 0.0
 
     @property
     def ok(self) -> bool:
