@@ -8,7 +8,7 @@
 2. Batch throughput: the same small random piles with 1 and 2 local worker
    processes (process start-up included), runs per second.
 
-    PYTHONPATH=build/release/python /usr/bin/python3 bench/python/bench_python.py [--frames 300] [--piles 16]
+    PYTHONPATH=build/release/python /usr/bin/python3 bench/python/bench_python.py [--frames 300] [--piles 24] [--pile-frames 60]
 """
 
 import argparse
@@ -41,8 +41,8 @@ def overhead(scene, frames, per_frame, read_state=False):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=300)
-    parser.add_argument("--piles", type=int, default=16)
-    parser.add_argument("--pile-frames", type=int, default=30)
+    parser.add_argument("--piles", type=int, default=24)
+    parser.add_argument("--pile-frames", type=int, default=60)
     args = parser.parse_args()
 
     stack = oba.Scene.load(ROOT / "scenes" / "stack.json")
@@ -62,7 +62,7 @@ def main():
         assert all(r.ok for r in results)
         inside = sum(r.seconds for r in results)
         print(f"  {workers} worker(s): {wall:6.2f} s, {args.piles / wall:5.2f} runs/s "
-              f"(runs themselves {inside:.2f} s of CPU)")
+              f"(the runs themselves: {inside:.2f} s)")
 
 
 if __name__ == "__main__":
