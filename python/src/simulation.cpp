@@ -83,15 +83,21 @@ class PySimulation {
       }
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     }
-    return stats();
+    return last_stats();
   }
 
   py::object stats() const {
+    check_idle();
+    return last_stats();
+  }
+
+  py::object last_stats() const {
     if (history_.empty()) return py::none();
     return stats_dict(history_.back());
   }
 
   py::dict stats_history() const {
+    check_idle();
     py::dict d;
     for (size_t c = 0; c < FrameStats::kColumns.size(); ++c) {
       py::array_t<double> col(static_cast<py::ssize_t>(history_.size()));
@@ -103,6 +109,7 @@ class PySimulation {
   }
 
   py::dict contacts() const {
+    check_idle();
     const std::vector<collision::Contact>& cs = sim_->contacts();
     py::array_t<int> bodies({cs.size(), size_t{2}});
     auto b = bodies.mutable_unchecked<2>();
@@ -153,6 +160,7 @@ class PySimulation {
   }
 
   Checkpoint state() const {
+    check_idle();
     Checkpoint c = capture_checkpoint(world_);
     c.scene = world_.name;
     return c;
@@ -202,7 +210,10 @@ class PySimulation {
     return m;
   }
 
-  const World& world() const { return world_; }
+  const World& world() const {
+    check_idle();
+    return world_;
+  }
 
   py::object out() const {
     if (!outputs_) return py::none();
@@ -227,10 +238,14 @@ class PySimulation {
   }
 
  private:
-  // Refuses calls from another thread while step() runs without the GIL.
+  // Refuses calls from another thread while step() runs without the GIL:
+  // the frame changes what they would read or write.
+  void check_idle() const {
+    if (busy_) throw py::value_error("the simulation is stepping in another thread");
+  }
   struct Busy {
     explicit Busy(PySimulation& s) : sim(s) {
-      if (sim.busy_) throw py::value_error("the simulation is stepping in another thread");
+      sim.check_idle();
       sim.busy_ = true;
     }
     ~Busy() { sim.busy_ = false; }
@@ -243,7 +258,7 @@ class PySimulation {
 
   template <typename Get>
   py::array_t<double> body_rows(size_t cols, Get get) const {
-    if (busy_) throw py::value_error("the simulation is stepping in another thread");
+    check_idle();
     return make_rows(world_.bodies.size(), cols, [&](size_t i, double* r) { get(world_.bodies[i], r); });
   }
 

@@ -36,3 +36,9 @@ def test_outputs_without_contacts_remove_a_stale_file(tmp_path):
     assert (tmp_path / "animation.glb").stat().st_size > 0
     with pytest.raises(oba.OutputError, match="closed"):
         sim.step()
+
+
+def test_an_unwritable_output_folder_is_an_output_error(tmp_path):
+    (tmp_path / "file").write_text("")
+    with pytest.raises(oba.OutputError, match="file/out"):
+        oba.Simulation(oba.Scene.load(SCENES / "stack.json"), out=tmp_path / "file" / "out")

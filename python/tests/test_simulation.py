@@ -111,8 +111,32 @@ def test_contacts_and_stats():
     assert tuple(sim.stats) == oba.STATS_COLUMNS
 
 
-def test_keyboard_interrupt_leaves_a_state_that_steps_on():
+def test_step_releases_the_gil_and_guards_the_state():
     sim = oba.Simulation(stack())
+    seen = {"ticks": 0, "error": None}
+    stepping, done = threading.Event(), threading.Event()
+
+    def other_thread():
+        stepping.wait()
+        while not done.is_set():
+            seen["ticks"] += 1
+            try:
+                sim.positions
+            except ValueError as e:
+                seen["error"] = str(e)
+
+    t = threading.Thread(target=other_thread)
+    t.start()
+    stepping.set()
+    sim.step(20)
+    done.set()
+    t.join()
+    assert seen["ticks"] > 1  # the thread ran while the frames did
+    assert seen["error"] == "the simulation is stepping in another thread"
+
+
+def test_keyboard_interrupt_leaves_a_state_that_steps_on(tmp_path):
+    sim = oba.Simulation(stack(), out=tmp_path)
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
@@ -121,6 +145,9 @@ def test_keyboard_interrupt_leaves_a_state_that_steps_on():
     stopped = sim.frame
     assert 0 < stopped < 10000
     assert len(sim.stats_history["frame"]) == stopped
+    # The outputs hold every whole frame: two header lines, then 15 bodies a frame from frame 0.
+    assert len((tmp_path / "trajectory.csv").read_text().splitlines()) == 2 + 15 * (stopped + 1)
+    assert len((tmp_path / "stats.csv").read_text().splitlines()) == 1 + stopped
     sim.step(2)
     assert sim.frame == stopped + 2
     assert np.isfinite(sim.positions).all()
