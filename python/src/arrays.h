@@ -42,5 +42,8 @@ inline py::array_t<double, py::array::c_style | py::array::forcecast> checked_ro
 }
 
 inline Vec3 row_vec3(const double* r) { return Vec3(r[0], r[1], r[2]); }
+inline void put_row(const Vec3& v, double* r) {
+  for (int k = 0; k < 3; ++k) r[k] = v[k];
+}
 
 }  // namespace oba::python

@@ -118,19 +118,19 @@ class PySimulation {
       b(static_cast<py::ssize_t>(i), 1) = cs[i].body_b;
     }
     py::dict d;
-    d["points"] = make_rows(cs.size(), 3, [&](size_t i, double* r) { put(cs[i].point, r); });
-    d["normals"] = make_rows(cs.size(), 3, [&](size_t i, double* r) { put(cs[i].n, r); });
+    d["points"] = make_rows(cs.size(), 3, [&](size_t i, double* r) { put_row(cs[i].point, r); });
+    d["normals"] = make_rows(cs.size(), 3, [&](size_t i, double* r) { put_row(cs[i].n, r); });
     d["bodies"] = bodies;
     return d;
   }
 
-  py::array_t<double> positions() const { return body_rows(3, [](const Body& b, double* r) { put(b.x, r); }); }
+  py::array_t<double> positions() const { return body_rows(3, [](const Body& b, double* r) { put_row(b.x, r); }); }
   py::array_t<double> orientations() const {
     return body_rows(4, [](const Body& b, double* r) { r[0] = b.q.w(), r[1] = b.q.x(), r[2] = b.q.y(), r[3] = b.q.z(); });
   }
-  py::array_t<double> velocities() const { return body_rows(3, [](const Body& b, double* r) { put(b.velocity(), r); }); }
+  py::array_t<double> velocities() const { return body_rows(3, [](const Body& b, double* r) { put_row(b.velocity(), r); }); }
   py::array_t<double> angular_velocities() const {
-    return body_rows(3, [](const Body& b, double* r) { put(b.angular_velocity(), r); });
+    return body_rows(3, [](const Body& b, double* r) { put_row(b.angular_velocity(), r); });
   }
 
   void set_positions(const py::handle& a) {
@@ -251,10 +251,6 @@ class PySimulation {
     ~Busy() { sim.busy_ = false; }
     PySimulation& sim;
   };
-
-  static void put(const Vec3& v, double* r) {
-    for (int k = 0; k < 3; ++k) r[k] = v[k];
-  }
 
   template <typename Get>
   py::array_t<double> body_rows(size_t cols, Get get) const {

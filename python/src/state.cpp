@@ -19,10 +19,6 @@ py::array_t<double> body_rows(const Checkpoint& c, size_t cols, Get get) {
   return make_rows(c.bodies.size(), cols, [&](size_t i, double* r) { get(c.bodies[i], r); });
 }
 
-void put(const Vec3& v, double* r) {
-  for (int k = 0; k < 3; ++k) r[k] = v[k];
-}
-
 }  // namespace
 
 void bind_state(py::module_& m) {
@@ -37,7 +33,7 @@ it is restored. The arrays are copies, one row per body; ``momenta`` and
       .def_property_readonly("frame", [](const Checkpoint& c) { return c.frame; })
       .def_property_readonly("time", [](const Checkpoint& c) { return c.time; })
       .def_property_readonly("positions", [](const Checkpoint& c) {
-        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put(b.x, r); });
+        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.x, r); });
       })
       .def_property_readonly("orientations",
                              [](const Checkpoint& c) {
@@ -47,10 +43,10 @@ it is restored. The arrays are copies, one row per body; ``momenta`` and
                              },
                              "Unit quaternions (w, x, y, z), body to world.")
       .def_property_readonly("momenta", [](const Checkpoint& c) {
-        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put(b.p, r); });
+        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.p, r); });
       })
       .def_property_readonly("angular_momenta", [](const Checkpoint& c) {
-        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put(b.l, r); });
+        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.l, r); });
       })
       .def("__repr__",
            [](const Checkpoint& c) {
