@@ -1,15 +1,54 @@
 #include "scene.h"
 
 #include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.h"
 #include "oba/io/csv.h"
+#include "oba/scene/diagnostics.h"
 #include "oba/scene/scene_loader.h"
 
 namespace py = pybind11;
 
 namespace oba::python {
+namespace {
+
+// The JSON pointer of the first number in `value` that is not finite, or
+// nothing. JSON cannot hold one, so the dict is checked before it is
+// written, to report it where the loader would report any bad value.
+std::optional<std::string> non_finite(const py::handle& value, const std::string& pointer) {
+  if (py::isinstance<py::float_>(value)) {
+    if (!std::isfinite(value.cast<double>())) return pointer;
+  } else if (py::isinstance<py::dict>(value)) {
+    for (auto [k, v] : value.cast<py::dict>()) {
+      if (auto p = non_finite(v, scene::child_pointer(pointer, py::str(k).cast<std::string>()))) return p;
+    }
+  } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    size_t i = 0;
+    for (const py::handle& v : value) {
+      if (auto p = non_finite(v, scene::child_pointer(pointer, i++))) return p;
+    }
+  } else if (py::hasattr(value, "tolist")) {
+    return non_finite(value.attr("tolist")(), pointer);
+  }
+  return std::nullopt;
+}
+
+// The scene dict as JSON text; NumPy arrays and scalars become lists and numbers.
+std::string dict_to_json(const py::dict& scene, const std::string& name) {
+  if (auto p = non_finite(scene, "")) throw SceneError(name + ":" + *p + ": must be finite");
+  const py::cpp_function plain([](const py::handle& o) -> py::object {
+    if (py::hasattr(o, "tolist")) return o.attr("tolist")();
+    throw py::type_error("a scene holds numbers, strings, lists and dicts, not " +
+                         py::str(py::type::handle_of(o).attr("__name__")).cast<std::string>());
+  });
+  return py::module_::import("json").attr("dumps")(scene, py::arg("default") = plain).cast<std::string>();
+}
+
+}  // namespace
 
 Scene Scene::from_text(std::string text, std::filesystem::path base_dir, std::string display_name) {
   Result<World> world = load_scene_text(text, base_dir, display_name);
@@ -49,13 +88,12 @@ their JSON text), so they can be sent to batch workers.
       .def_static(
           "from_dict",
           [](const py::dict& scene, const std::filesystem::path& base_dir, std::string name) {
-            // allow_nan=False: a NaN is refused here with Python's message
-            // rather than written as the non-JSON token NaN.
-            std::string text = py::module_::import("json").attr("dumps")(scene, py::arg("allow_nan") = false).cast<std::string>();
+            std::string text = dict_to_json(scene, name);
             return Scene::from_text(std::move(text), base_dir, std::move(name));
           },
           py::arg("scene"), py::arg("base_dir") = std::filesystem::path("."), py::arg("name") = "scene",
-          "Loads a scene from a dict in the JSON scene format (as json.load would give it).")
+          "Loads a scene from a dict in the JSON scene format (as json.load would give it; NumPy arrays "
+          "and numbers are taken as lists and numbers).")
       .def_property_readonly("name", [](const Scene& s) { return s.world.name; }, "The scene's name.")
       .def_property_readonly("source", [](const Scene& s) { return s.display_name; },
                              "The file it was loaded from, or the name given to from_dict/from_json.")

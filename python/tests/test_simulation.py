@@ -16,6 +16,14 @@ def stack():
     return oba.Scene.load(SCENES / "stack.json")
 
 
+def test_a_scene_dict_may_hold_numpy_values():
+    scene = make_pile(4, bodies=2)
+    scene["bodies"][1]["position"] = np.array([0.1, 0.2, 1.0])
+    scene["frames"] = np.int64(5)
+    sim = oba.Simulation(oba.Scene.from_dict(scene))
+    assert np.array_equal(sim.positions[1], [0.1, 0.2, 1.0]) and sim.scene_frames == 5
+
+
 def test_state_round_trips_through_numpy():
     sim = oba.Simulation(stack())
     sim.step(12)
@@ -95,6 +103,10 @@ def test_scene_error_carries_the_json_pointer():
     assert "pile:/bodies/2/velocity/2:" in message
     assert "pile:/bodies/1" in message and "material" in message
     assert isinstance(e.value, ValueError)
+    scene = make_pile(1, bodies=2)
+    scene["bodies"][1]["position"] = np.array([0.0, float("nan"), 1.0])
+    with pytest.raises(oba.SceneError, match=r"^pile:/bodies/1/position/1: must be finite$"):
+        oba.Scene.from_dict(scene, name="pile")
     with pytest.raises(oba.SceneError, match="no such file"):
         oba.Scene.load(SCENES / "no-such-scene.json")
 
