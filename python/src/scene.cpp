@@ -1,10 +1,10 @@
 #include "scene.h"
 
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <cmath>
 #include <optional>
-#include <pybind11/stl/filesystem.h>
 
 #include "bindings.h"
 #include "oba/io/csv.h"
@@ -94,13 +94,15 @@ their JSON text), so they can be sent to batch workers.
           py::arg("scene"), py::arg("base_dir") = std::filesystem::path("."), py::arg("name") = "scene",
           "Loads a scene from a dict in the JSON scene format (as json.load would give it; NumPy arrays "
           "and numbers are taken as lists and numbers).")
-      .def_property_readonly("name", [](const Scene& s) { return s.world.name; }, "The scene's name.")
-      .def_property_readonly("source", [](const Scene& s) { return s.display_name; },
-                             "The file it was loaded from, or the name given to from_dict/from_json.")
-      .def_property_readonly("frames", [](const Scene& s) { return s.world.settings.frames; },
-                             "The number of frames the scene asks for.")
-      .def_property_readonly("frame_time", [](const Scene& s) { return s.world.settings.frame_time; },
-                             "Seconds per frame.")
+      .def_property_readonly(
+          "name", [](const Scene& s) { return s.world.name; }, "The scene's name.")
+      .def_property_readonly(
+          "source", [](const Scene& s) { return s.display_name; },
+          "The file it was loaded from, or the name given to from_dict/from_json.")
+      .def_property_readonly(
+          "frames", [](const Scene& s) { return s.world.settings.frames; }, "The number of frames the scene asks for.")
+      .def_property_readonly(
+          "frame_time", [](const Scene& s) { return s.world.settings.frame_time; }, "Seconds per frame.")
       .def_property_readonly(
           "body_names",
           [](const Scene& s) {
@@ -109,18 +111,18 @@ their JSON text), so they can be sent to batch workers.
             return names;
           },
           "The bodies' names, in the order of every state array.")
-      .def_property_readonly("json", [](const Scene& s) { return s.text; }, "The scene's JSON text.")
+      .def_property_readonly(
+          "json", [](const Scene& s) { return s.text; }, "The scene's JSON text.")
       .def("__repr__",
            [](const Scene& s) {
              return "<oba.Scene '" + s.world.name + "' from " + s.display_name + ": " +
                     std::to_string(s.world.bodies.size()) + " bodies>";
            })
-      .def(py::pickle(
-          [](const Scene& s) { return py::make_tuple(s.text, s.base_dir, s.display_name); },
-          [](const py::tuple& t) {
-            return Scene::from_text(t[0].cast<std::string>(), t[1].cast<std::filesystem::path>(),
-                                    t[2].cast<std::string>());
-          }));
+      .def(py::pickle([](const Scene& s) { return py::make_tuple(s.text, s.base_dir, s.display_name); },
+                      [](const py::tuple& t) {
+                        return Scene::from_text(t[0].cast<std::string>(), t[1].cast<std::filesystem::path>(),
+                                                t[2].cast<std::string>());
+                      }));
 }
 
 }  // namespace oba::python

@@ -14,9 +14,9 @@ namespace oba::python {
 
 struct Scene {
   World world;
-  std::string text;             // the scene's JSON
+  std::string text;                // the scene's JSON
   std::filesystem::path base_dir;  // where relative mesh paths are resolved
-  std::string display_name;     // the name messages give the scene
+  std::string display_name;        // the name messages give the scene
 
   // Both throw SceneError with the loader's message.
   static Scene from_text(std::string text, std::filesystem::path base_dir, std::string display_name);

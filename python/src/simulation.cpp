@@ -7,6 +7,8 @@
 // simulation started from it would (accelerations from its contacts, no warm
 // start), so what follows a write depends on the state alone. Writing a full
 // State goes on as `oba run --resume` from that checkpoint.
+#include "oba/sim/simulation.h"
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -25,7 +27,6 @@
 #include "oba/io/checkpoint.h"
 #include "oba/io/run_outputs.h"
 #include "oba/sim/frame_stats.h"
-#include "oba/sim/simulation.h"
 #include "scene.h"
 
 namespace py = pybind11;
@@ -35,25 +36,29 @@ namespace {
 
 using StatsRow = std::array<double, FrameStats::kColumns.size()>;
 
+py::str column_name(size_t c) { return py::str(FrameStats::kColumns[c].data(), FrameStats::kColumns[c].size()); }
+
 py::dict stats_dict(const StatsRow& row) {
   py::dict d;
-  for (size_t c = 0; c < row.size(); ++c) d[py::str(FrameStats::kColumns[c].data(), FrameStats::kColumns[c].size())] = row[c];
+  for (size_t c = 0; c < row.size(); ++c) d[column_name(c)] = row[c];
   return d;
 }
 
 const char* kind_name(BodyKind k) {
   switch (k) {
-    case BodyKind::kDynamic: return "dynamic";
-    case BodyKind::kStatic: return "static";
-    case BodyKind::kAnimated: return "animated";
+    case BodyKind::kDynamic:
+      return "dynamic";
+    case BodyKind::kStatic:
+      return "static";
+    case BodyKind::kAnimated:
+      return "animated";
   }
   return "?";
 }
 
 class PySimulation {
  public:
-  PySimulation(const Scene& scene, std::optional<std::filesystem::path> out, bool contacts)
-      : world_(scene.world) {
+  PySimulation(const Scene& scene, std::optional<std::filesystem::path> out, bool contacts) : world_(scene.world) {
     if (out) {
       auto created = RunOutputs::create(*out, world_, FrameStats::kColumns, contacts);
       if (!created.ok()) throw OutputError(created.error());
@@ -103,7 +108,7 @@ class PySimulation {
       py::array_t<double> col(static_cast<py::ssize_t>(history_.size()));
       auto v = col.mutable_unchecked<1>();
       for (size_t f = 0; f < history_.size(); ++f) v(static_cast<py::ssize_t>(f)) = history_[f][c];
-      d[py::str(FrameStats::kColumns[c].data(), FrameStats::kColumns[c].size())] = col;
+      d[column_name(c)] = col;
     }
     return d;
   }
@@ -124,18 +129,24 @@ class PySimulation {
     return d;
   }
 
-  py::array_t<double> positions() const { return body_rows(3, [](const Body& b, double* r) { put_row(b.x, r); }); }
-  py::array_t<double> orientations() const {
-    return body_rows(4, [](const Body& b, double* r) { r[0] = b.q.w(), r[1] = b.q.x(), r[2] = b.q.y(), r[3] = b.q.z(); });
+  py::array_t<double> positions() const {
+    return body_rows(3, [](const Body& b, double* r) { put_row(b.x, r); });
   }
-  py::array_t<double> velocities() const { return body_rows(3, [](const Body& b, double* r) { put_row(b.velocity(), r); }); }
+  py::array_t<double> orientations() const {
+    return body_rows(4,
+                     [](const Body& b, double* r) { r[0] = b.q.w(), r[1] = b.q.x(), r[2] = b.q.y(), r[3] = b.q.z(); });
+  }
+  py::array_t<double> velocities() const {
+    return body_rows(3, [](const Body& b, double* r) { put_row(b.velocity(), r); });
+  }
   py::array_t<double> angular_velocities() const {
     return body_rows(3, [](const Body& b, double* r) { put_row(b.angular_velocity(), r); });
   }
 
   void set_positions(const py::handle& a) {
-    write_rows(a, 3, "positions", true, [](const Body& b, const double* r) { return b.x != row_vec3(r); },
-               [](Body& b, const double* r) { b.x = row_vec3(r); });
+    write_rows(
+        a, 3, "positions", true, [](const Body& b, const double* r) { return b.x != row_vec3(r); },
+        [](Body& b, const double* r) { b.x = row_vec3(r); });
   }
   void set_orientations(const py::handle& a) {
     write_rows(
@@ -150,13 +161,15 @@ class PySimulation {
         });
   }
   void set_velocities(const py::handle& a) {
-    write_rows(a, 3, "velocities", false, [](const Body& b, const double* r) { return b.velocity() != row_vec3(r); },
-               [](Body& b, const double* r) { b.p = b.mass * row_vec3(r); });
+    write_rows(
+        a, 3, "velocities", false, [](const Body& b, const double* r) { return b.velocity() != row_vec3(r); },
+        [](Body& b, const double* r) { b.p = b.mass * row_vec3(r); });
   }
   void set_angular_velocities(const py::handle& a) {
-    write_rows(a, 3, "angular_velocities", false,
-               [](const Body& b, const double* r) { return b.angular_velocity() != row_vec3(r); },
-               [](Body& b, const double* r) { b.l = b.inertia_world() * row_vec3(r); });
+    write_rows(
+        a, 3, "angular_velocities", false,
+        [](const Body& b, const double* r) { return b.angular_velocity() != row_vec3(r); },
+        [](Body& b, const double* r) { b.l = b.inertia_world() * row_vec3(r); });
   }
 
   Checkpoint state() const {
@@ -263,7 +276,8 @@ class PySimulation {
     const FrameStats s = sim_->step();
     history_.push_back(s.values());
     if (outputs_) {
-      if (auto r = outputs_->add_frame(world_, history_.back(), sim_->contacts()); !r.ok()) throw OutputError(r.error());
+      if (auto r = outputs_->add_frame(world_, history_.back(), sim_->contacts()); !r.ok())
+        throw OutputError(r.error());
     }
   }
 
@@ -273,7 +287,8 @@ class PySimulation {
   // (collision::find_overlaps at the contact tolerance, as the loader's); on
   // an overlap, puts `before` back and raises naming the two bodies.
   void refuse_overlaps(const std::string& what, const Checkpoint& before) {
-    const std::vector<collision::Overlap> overlaps = collision::find_overlaps(world_, world_.settings.solver.contact_tolerance);
+    const std::vector<collision::Overlap> overlaps =
+        collision::find_overlaps(world_, world_.settings.solver.contact_tolerance);
     if (overlaps.empty()) return;
     const collision::Overlap& o = overlaps.front();
     const std::string message = what + ": body '" + world_.bodies[static_cast<size_t>(o.body_a)].name +
@@ -296,7 +311,9 @@ class PySimulation {
     for (size_t i = 0; i < world_.bodies.size(); ++i) {
       const Body& b = world_.bodies[i];
       if constexpr (!std::is_same_v<Valid, std::nullptr_t>) {
-        if (!valid(d + i * cols)) throw py::value_error(what + ": row " + std::to_string(i) + " (body '" + b.name + "') is not a unit quaternion");
+        if (!valid(d + i * cols))
+          throw py::value_error(what + ": row " + std::to_string(i) + " (body '" + b.name +
+                                "') is not a unit quaternion");
       }
       if (!b.is_dynamic() && differs(b, d + i * cols)) {
         throw py::value_error(what + ": body '" + b.name + "' is " + kind_name(b.kind) +
@@ -356,8 +373,7 @@ The contact points of the last frame at its final positions: a dict of
 ``points`` (k, 3), ``normals`` (k, 3, unit, from the first body to the
 second) and ``bodies`` (k, 2, body indices).
 )doc")
-      .def_property("positions", &PySimulation::positions, &PySimulation::set_positions,
-                    "(n, 3) centres of mass, m.")
+      .def_property("positions", &PySimulation::positions, &PySimulation::set_positions, "(n, 3) centres of mass, m.")
       .def_property("orientations", &PySimulation::orientations, &PySimulation::set_orientations,
                     "(n, 4) unit quaternions (w, x, y, z), body to world; written ones must be unit within 1e-6.")
       .def_property("velocities", &PySimulation::velocities, &PySimulation::set_velocities,
@@ -372,10 +388,13 @@ second) and ``bodies`` (k, 2, body indices).
                              "'dynamic', 'static' or 'animated' for each body.")
       .def_property_readonly("masses", &PySimulation::masses, "(n,) masses, kg (0 for static and animated bodies).")
       .def("body_index", &PySimulation::body_index, py::arg("name"), "The index of the body called `name` (KeyError).")
-      .def_property_readonly("frame", [](const PySimulation& s) { return s.world().frame; }, "Frames completed.")
-      .def_property_readonly("time", [](const PySimulation& s) { return s.world().time; }, "Simulated seconds.")
-      .def_property_readonly("scene_frames", [](const PySimulation& s) { return s.world().settings.frames; },
-                             "The number of frames the scene asks for.")
+      .def_property_readonly(
+          "frame", [](const PySimulation& s) { return s.world().frame; }, "Frames completed.")
+      .def_property_readonly(
+          "time", [](const PySimulation& s) { return s.world().time; }, "Simulated seconds.")
+      .def_property_readonly(
+          "scene_frames", [](const PySimulation& s) { return s.world().settings.frames; },
+          "The number of frames the scene asks for.")
       .def_property_readonly("frame_time", [](const PySimulation& s) { return s.world().settings.frame_time; })
       .def_property_readonly("out", &PySimulation::out, "The output folder, or None.")
       .def_property_readonly("files", &PySimulation::files, "The output files: a dict of file name to path.")

@@ -32,26 +32,29 @@ it is restored. The arrays are copies, one row per body; ``momenta`` and
 )doc")
       .def_property_readonly("frame", [](const Checkpoint& c) { return c.frame; })
       .def_property_readonly("time", [](const Checkpoint& c) { return c.time; })
-      .def_property_readonly("positions", [](const Checkpoint& c) {
-        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.x, r); });
-      })
-      .def_property_readonly("orientations",
+      .def_property_readonly("positions",
                              [](const Checkpoint& c) {
-                               return body_rows(c, 4, [](const CheckpointBody& b, double* r) {
-                                 r[0] = b.q.w(), r[1] = b.q.x(), r[2] = b.q.y(), r[3] = b.q.z();
-                               });
-                             },
-                             "Unit quaternions (w, x, y, z), body to world.")
-      .def_property_readonly("momenta", [](const Checkpoint& c) {
-        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.p, r); });
-      })
-      .def_property_readonly("angular_momenta", [](const Checkpoint& c) {
-        return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.l, r); });
-      })
+                               return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.x, r); });
+                             })
+      .def_property_readonly(
+          "orientations",
+          [](const Checkpoint& c) {
+            return body_rows(c, 4, [](const CheckpointBody& b, double* r) {
+              r[0] = b.q.w(), r[1] = b.q.x(), r[2] = b.q.y(), r[3] = b.q.z();
+            });
+          },
+          "Unit quaternions (w, x, y, z), body to world.")
+      .def_property_readonly("momenta",
+                             [](const Checkpoint& c) {
+                               return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.p, r); });
+                             })
+      .def_property_readonly("angular_momenta",
+                             [](const Checkpoint& c) {
+                               return body_rows(c, 3, [](const CheckpointBody& b, double* r) { put_row(b.l, r); });
+                             })
       .def("__repr__",
            [](const Checkpoint& c) {
-             return "<oba.State frame " + std::to_string(c.frame) + ", " + std::to_string(c.bodies.size()) +
-                    " bodies>";
+             return "<oba.State frame " + std::to_string(c.frame) + ", " + std::to_string(c.bodies.size()) + " bodies>";
            })
       .def(py::pickle([](const Checkpoint& c) { return py::bytes(format_checkpoint(c)); },
                       [](const py::bytes& text) {
