@@ -8,4 +8,5 @@ oba_add_test(io_tests
     gltf_recorder_test.cpp
     blender_import_test.cpp
     checkpoint_test.cpp
+    run_outputs_test.cpp
   LIBS oba_io oba_sim TinyGLTF::TinyGLTF)
