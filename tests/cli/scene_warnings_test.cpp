@@ -1,5 +1,6 @@
 // The scene loader's warnings reach the user: `oba validate`, `oba info` and
-// `oba run` print them on standard error and still succeed.
+// `oba run` print them on standard error and still succeed, and the `--json`
+// forms of validate and info list them.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,29 +11,38 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
+using ::testing::StartsWith;
 
 struct Outcome {
   int code = -1;
-  std::string err;
+  std::string out, err;
 };
 
-Outcome oba(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(OBA_EXE) + " " + args + " > /dev/null 2> " + err.string();
-  const int status = std::system(cmd.c_str());
-  std::ifstream f(err);
+std::string read_file(const fs::path& path) {
+  std::ifstream f(path);
   std::ostringstream s;
   s << f.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  return s.str();
 }
 
-TEST(SceneWarnings, ANonConvexMeshIsReportedByValidateInfoAndRun) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("oba_cli_warnings_" + std::to_string(getpid()));
+Outcome oba(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string(OBA_EXE) + " " + args + " > " + out.string() + " 2> " + err.string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out), read_file(err)};
+}
+
+// A folder with l.json: a floor and the L-block written as one non-convex
+// OBJ part, the scene every test here warns about.
+fs::path write_l_block_scene(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / (name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // The L-block of scenes/meshes/l_block.obj written as one object: its two
@@ -48,10 +58,20 @@ TEST(SceneWarnings, ANonConvexMeshIsReportedByValidateInfoAndRun) {
                {"name": "l", "type": "obj", "file": "l.obj"}],
     "bodies": [{"name": "floor", "kind": "static", "shape": "slab", "material": "wood", "position": [0, 0, -0.5]},
                {"name": "l", "shape": "l", "material": "wood", "position": [0, 0, 0.1]}]})";
+  return dir;
+}
+
+// The start of the warning's text after "<scene>:<pointer>: warning: ".
+std::string l_block_warning(const fs::path& dir) {
+  return (dir / "l.obj").string() +
+         ": part 'l_block' (line 1) is not convex: it is simulated as its convex hull, which adds 0.096 m³ (33.3%) "
+         "to its 0.288 m³";
+}
+
+TEST(SceneWarnings, ANonConvexMeshIsReportedByValidateInfoAndRun) {
+  const fs::path dir = write_l_block_scene("oba_cli_warnings");
   const std::string scene = (dir / "l.json").string();
-  const std::string expected = scene + ":/shapes/1/file: warning: " + (dir / "l.obj").string() +
-                               ": part 'l_block' (line 1) is not convex: it is simulated as its convex hull, which "
-                               "adds 0.096 m³ (33.3%) to its 0.288 m³";
+  const std::string expected = scene + ":/shapes/1/file: warning: " + l_block_warning(dir);
   for (const std::string& command : {"validate " + scene, "info " + scene,
                                     "run " + scene + " --out " + (dir / "out").string()}) {
     const Outcome o = oba(command, dir);
@@ -63,6 +83,24 @@ TEST(SceneWarnings, ANonConvexMeshIsReportedByValidateInfoAndRun) {
   const Outcome clean = oba("validate " + std::string(OBA_SOURCE_DIR) + "/scenes/jacks.json", dir);
   EXPECT_EQ(clean.code, 0);
   EXPECT_THAT(clean.err, Not(HasSubstr("warning")));
+}
+
+TEST(SceneWarnings, JsonOutputListsThemWithTheirPointer) {
+  const fs::path dir = write_l_block_scene("oba_cli_warnings_json");
+  const std::string scene = (dir / "l.json").string();
+  for (const std::string command : {"validate --json ", "info --json "}) {
+    const Outcome o = oba(command + scene, dir);
+    ASSERT_EQ(o.code, 0) << command << "\n" << o.err;
+    // The JSON carries the warning; standard error stays free of it.
+    EXPECT_THAT(o.err, Not(HasSubstr("warning"))) << command;
+    const nlohmann::json j = nlohmann::json::parse(o.out);
+    ASSERT_EQ(j.at("warnings").size(), 1u) << command << "\n" << o.out;
+    EXPECT_EQ(j["warnings"][0].at("pointer"), "/shapes/1/file") << command;
+    EXPECT_THAT(j["warnings"][0].at("message").get<std::string>(), StartsWith(l_block_warning(dir))) << command;
+  }
+  const Outcome clean = oba("validate --json " + std::string(OBA_SOURCE_DIR) + "/scenes/jacks.json", dir);
+  ASSERT_EQ(clean.code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(clean.out).at("warnings").empty());
 }
 
 }  // namespace
