@@ -6,20 +6,21 @@
 // (docs/cli.md) and what it prints.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "run_oba.h"
 
 namespace {
 
@@ -27,18 +28,9 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
-
-struct Output {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using oba_cli_test::run_oba;
+using oba_cli_test::slurp;
+using Output = oba_cli_test::CommandOutput;
 
 const fs::path kScratch = fs::path(::testing::TempDir()) / ("oba_command_line_" + std::to_string(getpid()));
 
@@ -50,14 +42,7 @@ class Scratch : public ::testing::Environment {
 };
 const ::testing::Environment* const kScratchEnvironment = ::testing::AddGlobalTestEnvironment(new Scratch);
 
-// Runs `oba ARGS` with standard output and standard error kept apart.
-Output oba(const std::string& args) {
-  const fs::path out = kScratch / "stdout", err = kScratch / "stderr";
-  const std::string cmd =
-      std::string(OBA_EXE) + " " + args + " > " + out.string() + " 2> " + err.string() + " < /dev/null";
-  const int status = std::system(cmd.c_str());
-  return Output{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+Output oba(const std::string& args) { return run_oba(args, kScratch); }
 
 const std::string kScenes = std::string(OBA_SOURCE_DIR) + "/scenes/";
 

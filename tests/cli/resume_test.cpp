@@ -8,11 +8,11 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "oba/io/stats_reader.h"
+#include "run_oba.h"
 
 namespace {
 
@@ -31,23 +31,14 @@ int oba(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// The command's standard error.
+// The standard error of a command that must succeed.
 std::string oba_stderr(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(OBA_EXE) + " " + args + " > /dev/null 2> " + err.string();
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  std::ifstream f(err);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
+  const oba_cli_test::CommandOutput o = oba_cli_test::run_oba(args, dir);
+  EXPECT_EQ(o.code, 0) << args << "\n" << o.err;
+  return o.err;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using oba_cli_test::slurp;
 
 const std::string kStack = std::string(OBA_SOURCE_DIR) + "/scenes/stack.json";
 

@@ -5,13 +5,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "run_oba.h"
 
 namespace {
 
@@ -20,24 +20,8 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string read_file(const fs::path& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-Outcome oba(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(OBA_EXE) + " " + args + " > " + out.string() + " 2> " + err.string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out), read_file(err)};
-}
+using oba_cli_test::CommandOutput;
+using oba_cli_test::run_oba;
 
 // A folder with l.json: a floor and the L-block written as one non-convex
 // OBJ part, the scene every test here warns about.
@@ -74,13 +58,13 @@ TEST(SceneWarnings, ANonConvexMeshIsReportedByValidateInfoAndRun) {
   const std::string expected = scene + ":/shapes/1/file: warning: " + l_block_warning(dir);
   for (const std::string& command : {"validate " + scene, "info " + scene,
                                     "run " + scene + " --out " + (dir / "out").string()}) {
-    const Outcome o = oba(command, dir);
+    const CommandOutput o = run_oba(command, dir);
     EXPECT_EQ(o.code, 0) << command << "\n" << o.err;
     EXPECT_THAT(o.err, HasSubstr(expected)) << command;
     // Once, on its own line.
     EXPECT_EQ(o.err.find(expected), o.err.rfind(expected)) << command;
   }
-  const Outcome clean = oba("validate " + std::string(OBA_SOURCE_DIR) + "/scenes/jacks.json", dir);
+  const CommandOutput clean = run_oba("validate " + std::string(OBA_SOURCE_DIR) + "/scenes/jacks.json", dir);
   EXPECT_EQ(clean.code, 0);
   EXPECT_THAT(clean.err, Not(HasSubstr("warning")));
 }
@@ -89,7 +73,7 @@ TEST(SceneWarnings, JsonOutputListsThemWithTheirPointer) {
   const fs::path dir = write_l_block_scene("oba_cli_warnings_json");
   const std::string scene = (dir / "l.json").string();
   for (const std::string command : {"validate --json ", "info --json "}) {
-    const Outcome o = oba(command + scene, dir);
+    const CommandOutput o = run_oba(command + scene, dir);
     ASSERT_EQ(o.code, 0) << command << "\n" << o.err;
     // The JSON carries the warning; standard error stays free of it.
     EXPECT_THAT(o.err, Not(HasSubstr("warning"))) << command;
@@ -98,7 +82,7 @@ TEST(SceneWarnings, JsonOutputListsThemWithTheirPointer) {
     EXPECT_EQ(j["warnings"][0].at("pointer"), "/shapes/1/file") << command;
     EXPECT_THAT(j["warnings"][0].at("message").get<std::string>(), StartsWith(l_block_warning(dir))) << command;
   }
-  const Outcome clean = oba("validate --json " + std::string(OBA_SOURCE_DIR) + "/scenes/jacks.json", dir);
+  const CommandOutput clean = run_oba("validate --json " + std::string(OBA_SOURCE_DIR) + "/scenes/jacks.json", dir);
   ASSERT_EQ(clean.code, 0);
   EXPECT_TRUE(nlohmann::json::parse(clean.out).at("warnings").empty());
 }
