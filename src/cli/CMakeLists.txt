@@ -6,7 +6,7 @@ add_executable(oba
   option_checks.cpp
   progress.cpp
   interrupt.cpp
-  scene_warnings.cpp
+  scene_file.cpp
   run_command.cpp
   bench_command.cpp
   info_command.cpp

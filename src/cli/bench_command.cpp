@@ -25,12 +25,12 @@
 #include "commands.h"
 #include "data_dir.h"
 #include "interrupt.h"
-#include "oba/scene/scene_loader.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
 #include "oba/util/result.h"
 #include "option_checks.h"
 #include "progress.h"
+#include "scene_file.h"
 
 namespace oba::cli {
 namespace {
@@ -63,7 +63,7 @@ struct ReferenceSpeed {
 };
 
 constexpr ReferenceSpeed kReferenceSpeed[] = {{"stack", 11.5},       {"cubejam", 171.2},  {"wall", 103.4},
-                                              {"jacks", 65.1},        {"pendulum", 0.9},   {"hybrid", 695.5},
+                                              {"jacks", 65.1},        {"pendulum", 0.9},   {"hybrid", 98.6},
                                               {"hourglass", 12802.4}, {"robot", 4207.3}};
 
 const PaperRow* paper_row(const std::string& name) {
@@ -196,7 +196,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   const int frames_override = opt.frames;
   const bool quiet = opt.quiet;
   const std::filesystem::path path = scene_path(scene);
-  Result<World> loaded = load_scene_file(path);
+  Result<World> loaded = load_command_scene(path.string());
   if (!loaded.ok()) return Error{loaded.error()};
   World world = std::move(loaded).value();
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;

@@ -12,9 +12,9 @@
 #include "interrupt.h"
 #include "option_checks.h"
 #include "oba/collision/contacts_report.h"
-#include "oba/scene/scene_loader.h"
 #include "oba/sim/simulation.h"
 #include "progress.h"
+#include "scene_file.h"
 
 namespace oba::cli {
 namespace {
@@ -27,7 +27,7 @@ struct ContactsOptions {
 };
 
 int contacts(const ContactsOptions& opt) {
-  Result<World> loaded = load_scene_file(opt.scene);
+  Result<World> loaded = load_command_scene(opt.scene);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;

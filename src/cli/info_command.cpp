@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "scene_warnings.h"
+#include "scene_file.h"
 #include "oba/scene/scene_loader.h"
 
 namespace oba::cli {

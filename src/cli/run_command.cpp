@@ -19,12 +19,11 @@
 #include "interrupt.h"
 #include "oba/io/checkpoint.h"
 #include "oba/io/run_outputs.h"
-#include "oba/scene/scene_loader.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
 #include "option_checks.h"
 #include "progress.h"
-#include "scene_warnings.h"
+#include "scene_file.h"
 
 namespace oba::cli {
 namespace {
@@ -75,13 +74,12 @@ int run(const RunOptions& opt) {
                           : std::filesystem::path(opt.out);
   }
 
-  Result<LoadedScene> loaded = read_scene_file(scene);
+  Result<World> loaded = load_command_scene(scene);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;
   }
-  print_scene_warnings(scene, loaded.value().warnings);
-  World world = std::move(loaded).value().world;
+  World world = std::move(loaded).value();
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
   if (opt.v_min) world.settings.solver.hybrid_min_velocity = *opt.v_min;
   const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;

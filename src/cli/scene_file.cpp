@@ -1,8 +1,18 @@
-#include "scene_warnings.h"
+#include "scene_file.h"
 
 #include <cstdio>
+#include <utility>
+
+#include "oba/scene/scene_loader.h"
 
 namespace oba::cli {
+
+Result<World> load_command_scene(const std::string& path) {
+  Result<LoadedScene> loaded = read_scene_file(path);
+  if (!loaded.ok()) return Error{loaded.error()};
+  print_scene_warnings(path, loaded.value().warnings);
+  return std::move(loaded).value().world;
+}
 
 void print_scene_warnings(const std::string& scene, const std::vector<SceneWarning>& warnings) {
   for (const SceneWarning& w : warnings) {
