@@ -78,7 +78,7 @@ class ExportedScene:
     def to_json(self, volumes=None):
         """The scene as a dict for json.dump. With `volumes` (body name ->
         m^3) each dynamic body's density is its Blender mass over its volume;
-        without, every density is 1, so that `oba info` prints volumes."""
+        without, every density is 1, so that `oba info --json` gives volumes."""
         materials, shapes_, bodies, paths = [], [], [], []
         material_names = {}
         for b in self.bodies:

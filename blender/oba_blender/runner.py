@@ -1,5 +1,5 @@
-"""The oba command, run from Blender: `oba info` for the volumes, `oba run`
-in the background with its progress lines. No bpy import.
+"""The oba command, run from Blender: `oba info --json` for the volumes,
+`oba run` in the background with its progress lines. No bpy import.
 
 `oba run` prints a line "frame K/N ..." on standard error after each frame
 when standard error is not a terminal and --progress-every is 1
@@ -7,6 +7,7 @@ when standard error is not a terminal and --progress-every is 1
 blocks Blender's interface. Ctrl-C (SIGINT) stops a run cleanly.
 """
 import atexit
+import json
 import os
 import re
 import shutil
@@ -15,8 +16,6 @@ import subprocess
 import threading
 
 _PROGRESS = re.compile(r"^frame (\d+)/(\d+)")
-# `oba info` prints a table of bodies after the line "bodies     N (...".
-_BODIES = re.compile(r"^bodies\s+(\d+)")
 
 
 class ObaError(Exception):
@@ -47,29 +46,21 @@ def name_pointers(text, names):
 
 
 def volumes(oba, scene_path, names, timeout=600):
-    """Body name -> volume (m^3), from `oba info` on a scene whose densities
-    are all 1 (ExportedScene.to_json()), so that each mass is a volume, exact
-    for unions of overlapping parts. Raises ObaError with oba's messages
-    when the scene does not load."""
-    result = subprocess.run([oba, "info", scene_path], capture_output=True, text=True, timeout=timeout)
+    """Body name -> volume (m^3), from `oba info --json` on a scene whose
+    densities are all 1 (ExportedScene.to_json()), so that each mass is a
+    volume, exact for unions of overlapping parts and to full double
+    precision. Raises ObaError with oba's messages when the scene does not
+    load."""
+    result = subprocess.run([oba, "info", scene_path, "--json"], capture_output=True, text=True, timeout=timeout)
     if result.returncode != 0:
         raise ObaError(name_pointers(result.stderr.strip() or result.stdout.strip(), names))
-    lines = result.stdout.splitlines()
-    start = next((i for i, line in enumerate(lines) if _BODIES.match(line)), None)
-    if start is None:
-        raise ObaError("unexpected output of oba info: no body table")
-    rows = lines[start + 2:start + 2 + len(names)]  # the table's header line first
-    found = {}
-    for name, row in zip(names, rows):
-        # "  NAME KIND PARTS MASS ...": the name may hold spaces, so it is
-        # matched as the known name, not split off.
-        text = row[2:]
-        if not text.startswith(name):
-            raise ObaError(f"unexpected output of oba info for body '{name}': {row}")
-        fields = text[len(name):].split()
-        found[name] = float(fields[2])
-    if len(found) != len(names):
-        raise ObaError("oba info listed fewer bodies than the scene has")
+    try:
+        found = {b["name"]: b["mass"] for b in json.loads(result.stdout)["bodies"]}
+    except (ValueError, KeyError, TypeError) as e:
+        raise ObaError(f"unexpected output of oba info --json ({e!r}): {result.stdout[:200]}") from e
+    missing = [name for name in names if name not in found]
+    if missing:
+        raise ObaError(f"oba info does not list the bodies {missing}")
     return found
 
 

@@ -12,6 +12,7 @@
 #          parts become parts; the operator runs headless; oba's refusal of
 #          overlapping objects comes back naming them
 # cancel   a cancelled run leaves the scene and the saved .blend unchanged
+# names    long names, one the prefix of another: the volumes and masses by name
 # install  the zip installs through Blender's add-on installer and simulates
 #
 # Exits 0 when every check passes, 1 when one fails.
@@ -154,6 +155,23 @@ def check_keys(scene, exported):
     return len(dynamic)
 
 
+def check_masses(addon, exported):
+    """oba's mass of each dynamic body (`oba info --json` on the run's
+    scene.json) is the exported mass, the decimal the user typed (0.55), to
+    1e-9 relative, so Blender's float32 of it (0.550000011920929) to 1e-7."""
+    masses = addon.runner.volumes(oba, os.path.join(out, "scene.json"), [b.name for b in exported.bodies])
+    worst = 0.0
+    for b in exported.bodies:
+        if b.kind == "dynamic":
+            error = abs(masses[b.name] - b.mass) / b.mass
+            worst = max(worst, error)
+            check(error <= 1e-9, f"{b.name}: oba's mass {masses[b.name]} is not the exported {b.mass}")
+            blender_mass = bpy.data.objects[b.name].rigid_body.mass
+            check(abs(masses[b.name] - blender_mass) <= 1e-7 * blender_mass,
+                  f"{b.name}: oba's mass {masses[b.name]} is not Blender's {blender_mass}")
+    print(f"addon_test: oba's masses are within {worst:.1e} of the exported ones (relative)")
+
+
 def scenario_pile(addon):
     fresh_out()
     scene = build_pile()
@@ -189,12 +207,7 @@ def scenario_pile(addon):
     l_row0 = next(r for r in rows if r.startswith("0,0,") and ",L," in r).split(",")
     check(abs(float(l_row0[16]) - 4.0) < 1e-12, f"L starts at wz {l_row0[16]}, not oba_angular_velocity's 4")
     check(any(abs(a - b) > 0.05 for a, b in zip(first[1], last[1])), "Box00 did not move")
-    masses = addon.runner.volumes(oba, os.path.join(out, "scene.json"), [b.name for b in ex.bodies])
-    for b in ex.bodies:
-        if b.kind == "dynamic":
-            blender_mass = bpy.data.objects[b.name].rigid_body.mass
-            check(abs(masses[b.name] - blender_mass) <= 2e-5 * blender_mass,
-                  f"{b.name}: oba's mass {masses[b.name]} is not Blender's {blender_mass}")
+    check_masses(addon, ex)
     judge_poses(scene, ex)
 
     # A second import replaces the keys.
@@ -473,6 +486,30 @@ def scenario_cancel(addon):
     # 130 once oba handles Ctrl-C; killed by it (-SIGINT) if still starting.
     check(job.run.process.returncode in (130, -2), f"at exit oba ended with {job.run.process.returncode}")
     job.close()
+
+
+def scenario_names(addon):
+    """Names longer than `oba info`'s table column (18) and one the prefix of
+    the other: each body gets its own volume and Blender's mass, to 1e-9."""
+    fresh_out()
+    scene = new_scene(24, 1, 6)
+    rigid(cube("Floor", 2, (0, 0, -0.1), scale=(2, 2, 0.1)), 'PASSIVE', 'BOX')
+    sizes = {"A box with a long name": 0.4, "A box with a long name, and a longer one": 0.6}
+    for i, (name, size) in enumerate(sizes.items()):
+        # Masses of no 6-digit decimal: a mass read to 6 digits fails the check.
+        rigid(cube(name, size, (i - 0.5, 0, size / 2 + 0.01)), 'ACTIVE', 'BOX', mass=(7 + 3 * i) / 3)
+    job, keyed = run_job(addon, scene)
+    check(keyed == 2, f"{keyed} objects keyed, expected 2")
+    ex = job.exported
+    names = [b.name for b in ex.bodies]
+    unit_density = os.path.join(out, "unit-density.json")
+    with open(unit_density, "w") as f:
+        json.dump(ex.to_json(), f)
+    volumes = addon.runner.volumes(oba, unit_density, names)
+    for name, size in sizes.items():
+        # The cube's float32 vertices put its volume within 1e-6 of size^3.
+        check(abs(volumes[name] - size ** 3) <= 1e-6 * size ** 3, f"{name}: volume {volumes[name]}, not {size ** 3}")
+    check_masses(addon, ex)
 
 
 class ModalDriver:
