@@ -77,19 +77,35 @@ class SimulationJob:
 
     def finish(self):
         """After oba ended: keys the objects (returns how many), or raises
-        JobError with oba's messages."""
+        JobError with oba's messages or what is wrong with its trajectory."""
         try:
             code = self.run.wait()
             if code != 0:
                 raise JobError(f"oba run failed (exit code {code}): {self.run.messages()}")
-            samples = keyframes.read_trajectory(os.path.join(self.dir, "trajectory.csv"))
-            last = min(len(s) for s in samples.values()) - 1
-            if last != self.exported.frames:
-                raise JobError(f"oba's trajectory ends at frame {last}, not {self.exported.frames}")
+            samples = self._read_samples()
             self.keyed, self.missing = keyframes.apply_trajectory(self.scene, self.exported, samples)
             return self.keyed
         finally:
             self.close()
+
+    def _read_samples(self):
+        """oba's trajectory.csv, checked to hold every frame of every dynamic
+        body before anything is keyed, so that a bad file leaves the scene
+        unchanged; else JobError naming the file."""
+        path = os.path.join(self.dir, "trajectory.csv")
+        try:
+            samples = keyframes.read_trajectory(path)
+        except (OSError, ValueError) as e:
+            raise JobError(f"oba's trajectory cannot be read: {e}") from e
+        if not samples:
+            raise JobError(f"oba's trajectory {path} holds no complete frame")
+        absent = [b.name for b in self.exported.bodies if b.kind == "dynamic" and b.name not in samples]
+        if absent:
+            raise JobError(f"oba's trajectory {path} has no rows for {', '.join(absent)}")
+        last = min(len(s) for s in samples.values()) - 1
+        if last != self.exported.frames:
+            raise JobError(f"oba's trajectory {path} ends at frame {last}, not {self.exported.frames}")
+        return samples
 
     def run_to_end(self):
         """The whole job synchronously (scripts and tests)."""

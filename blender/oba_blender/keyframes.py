@@ -26,24 +26,30 @@ _LINEAR = 1  # index of 'LINEAR' in Blender's keyframe interpolation enum
 
 def read_trajectory(path):
     """Body name -> [(frame, x, q)] from a trajectory.csv (docs/outputs.md),
-    up to its last complete frame."""
+    up to its last complete frame. Raises OSError when the file cannot be
+    read and ValueError, naming the file, when it is not an oba trajectory."""
     with open(path, newline="") as f:
         text = f.read()
     if not text.endswith("\n"):
         text = text[:text.rfind("\n") + 1]  # an unfinished last line
     lines = text.splitlines(True)
     if not lines or not lines[0].startswith("# oba-trajectory"):
-        raise ValueError(f"{path} is not an oba trajectory")
-    bodies = int(lines[0].split("bodies=")[1])
-    rows = list(csv.reader(lines[1:]))
-    header, rows = rows[0], rows[1:]
-    col = {name: i for i, name in enumerate(header)}
-    rows = rows[:len(rows) - len(rows) % bodies]  # a last frame cut short
-    samples = {}
-    for r in rows:
-        x = tuple(float(r[col[k]]) for k in ("x", "y", "z"))
-        q = tuple(float(r[col[k]]) for k in ("qw", "qx", "qy", "qz"))
-        samples.setdefault(r[col["name"]], []).append((int(r[col["frame"]]), x, q))
+        raise ValueError(f"{path} is not an oba trajectory (no '# oba-trajectory' first line)")
+    try:
+        bodies = int(lines[0].split("bodies=")[1])
+        if bodies <= 0:
+            raise ValueError(f"bodies={bodies}")
+        header, *rows = csv.reader(lines[1:])
+        col = {name: i for i, name in enumerate(header)}
+        rows = rows[:len(rows) - len(rows) % bodies]  # a last frame cut short
+        samples = {}
+        for r in rows:
+            x = tuple(float(r[col[k]]) for k in ("x", "y", "z"))
+            q = tuple(float(r[col[k]]) for k in ("qw", "qx", "qy", "qz"))
+            samples.setdefault(r[col["name"]], []).append((int(r[col["frame"]]), x, q))
+    except (IndexError, KeyError, ValueError) as e:
+        # A missing header, column or field, or one that is not a number.
+        raise ValueError(f"{path} is not a readable oba trajectory: {type(e).__name__} {e}") from e
     return samples
 
 

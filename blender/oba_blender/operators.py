@@ -99,7 +99,7 @@ class OBA_OT_simulate(bpy.types.Operator):
         self._end(context)
         try:
             self._job.finish()
-        except job_module.JobError as e:
+        except (job_module.JobError, runner.ObaError) as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
         report_done(self, self._job)

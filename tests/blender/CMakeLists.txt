@@ -9,7 +9,7 @@ target_link_libraries(pose_check PRIVATE oba_options oba_scene oba_io oba_collis
 if(TARGET oba)
   set(require sh ${PROJECT_SOURCE_DIR}/tests/viewer/require.sh blender --)
   set(script ${CMAKE_CURRENT_SOURCE_DIR}/addon_test.py)
-  foreach(scenario pile paddle report cancel names install)
+  foreach(scenario pile paddle report cancel names trajectory install)
     set(out ${CMAKE_CURRENT_BINARY_DIR}/${scenario})
     add_test(NAME blender_addon_${scenario}
       COMMAND ${require} blender -b --factory-startup --python-exit-code 1 --python ${script} --

@@ -13,6 +13,8 @@
 #          overlapping objects comes back naming them
 # cancel   a cancelled run leaves the scene and the saved .blend unchanged
 # names    long names, one the prefix of another: the volumes and masses by name
+# trajectory  a trajectory.csv empty, cut short or not oba's: the modal
+#          operator reports an error naming the file and keys nothing
 # install  the zip installs through Blender's add-on installer and simulates
 #
 # Exits 0 when every check passes, 1 when one fails.
@@ -510,6 +512,61 @@ def scenario_names(addon):
         # The cube's float32 vertices put its volume within 1e-6 of size^3.
         check(abs(volumes[name] - size ** 3) <= 1e-6 * size ** 3, f"{name}: volume {volumes[name]}, not {size ** 3}")
     check_masses(addon, ex)
+
+
+def scenario_trajectory(addon):
+    """What oba left in trajectory.csv replaced by a file that is missing,
+    empty, cut short or not a trajectory: the modal operator ends with one
+    error report naming the file, and the scene is as it was."""
+    fresh_out()
+    scene = build_pile(frame_end=4)
+    before = fingerprint(scene)
+
+    def cut_frames(text, frames):
+        lines = text.splitlines(True)
+        bodies = int(lines[0].split("bodies=")[1])
+        return "".join(lines[:2 + frames * bodies + 1])  # one row of the next frame too
+
+    def word_for_number(text):
+        lines = text.splitlines(True)
+        header, row = lines[1].rstrip("\n").split(","), lines[2].rstrip("\n").split(",")  # no commas in the names
+        row[header.index("x")] = "zero"
+        return "".join(lines[:2] + [",".join(row) + "\n"] + lines[3:])
+
+    cases = [("missing", None, "No such file"),
+             ("empty", lambda text: "", "is not an oba trajectory"),
+             ("first line only", lambda text: text.splitlines(True)[0], "is not a readable oba trajectory"),
+             ("header only", lambda text: "".join(text.splitlines(True)[:2]), "holds no complete frame"),
+             ("two frames", lambda text: cut_frames(text, 2), "ends at frame 1, not {frames}"),
+             ("unfinished last line", lambda text: text[:-10], "ends at frame {last}, not {frames}"),
+             ("a word for a number", word_for_number, "is not a readable oba trajectory"),
+             ("renamed body", lambda text: text.replace(",Box00,", ",Box99,"), "has no rows for Box00")]
+    for case, damage, expected in cases:
+        driver = ModalDriver(addon, scene)
+        job = driver.operator._job
+        frames = job.exported.frames
+        check(job.run.wait() == 0, f"{case}: oba failed: {job.run.messages()}")
+        path = os.path.join(job.dir, "trajectory.csv")
+        with open(path) as f:
+            text = f.read()
+        if damage is None:
+            os.remove(path)
+        else:
+            with open(path, "w") as f:
+                f.write(damage(text))
+        expected = expected.format(frames=frames, last=frames - 1)
+        result = driver.modal('TIMER')
+        check(result == {'CANCELLED'}, f"{case}: the operator ended with {result}")
+        level, message = driver.reports[-1] if driver.reports else (None, "")
+        print(f"addon_test: {case}: {message}")
+        check(level == {'ERROR'} and expected in message and path in message,
+              f"{case}: the report {driver.reports[-1:]} does not say '{expected}' naming {path}")
+        check(driver.status[-1] is None, f"{case}: the status bar still reads {driver.status[-1]}")
+        k = addon.keyframes
+        marked = [o.name for o in scene.objects if any(m in o for m in (k.KEYED, k.ROTATION_MODE, k.ACTION_CREATED))]
+        check(not marked and k.WORLD_WAS_ENABLED not in scene, f"{case}: the import marked {marked}")
+        check(fingerprint(scene) == before, f"{case}: the scene changed")
+        check(not os.path.exists(job.dir), f"{case}: the temporary folder is left behind")
 
 
 class ModalDriver:
