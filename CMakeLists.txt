@@ -16,9 +16,14 @@ option(OBA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(OBA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(OBA_BUILD_PYTHON "Build the Python package (python/, docs/python.md)" ON)
-# A sanitized extension module cannot be loaded into a plain interpreter.
-if(OBA_SANITIZE)
-  set(OBA_BUILD_PYTHON OFF CACHE BOOL "Build the Python package (python/, docs/python.md)" FORCE)
+# A sanitized extension module cannot be loaded into a plain interpreter, so
+# a sanitizer build leaves the package out (without changing the option, so
+# that the same build folder configured without sanitizers builds it again).
+set(oba_python OFF)
+if(OBA_BUILD_PYTHON AND OBA_SANITIZE)
+  message(STATUS "OBA_SANITIZE: the Python package is not built")
+elseif(OBA_BUILD_PYTHON)
+  set(oba_python ON)
 endif()
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the package is built for and tested with")
 set(OBA_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
@@ -36,7 +41,7 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_package(Threads REQUIRED)
 
 # The libraries go into the Python extension module, a shared object.
-if(OBA_BUILD_PYTHON)
+if(oba_python)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
@@ -71,6 +76,6 @@ if(OBA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-if(OBA_BUILD_PYTHON)
+if(oba_python)
   add_subdirectory(python)
 endif()

@@ -7,8 +7,9 @@
 namespace oba::cli {
 namespace {
 
+// `text` read as a T, all of it: no space, suffix or "+" left over.
 template <typename T>
-bool parse_whole(const std::string& text, T& value) {
+bool parse_exact(const std::string& text, T& value) {
   const char* end = text.data() + text.size();
   const auto [stop, ec] = std::from_chars(text.data(), end, value);
   return ec == std::errc() && stop == end;
@@ -25,7 +26,7 @@ CLI::Validator whole_number(int min, int max) {
   return CLI::Validator(
       [min, max, wanted](std::string& text) -> std::string {
         long long v = 0;
-        if (parse_whole(text, v) && v >= min && v <= max) return {};
+        if (parse_exact(text, v) && v >= min && v <= max) return {};
         return "expected " + wanted + "; got '" + text + "'";
       },
       description);
@@ -35,7 +36,7 @@ CLI::Validator non_negative_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         double v = 0;
-        if (parse_whole(text, v) && std::isfinite(v) && v >= 0) return {};
+        if (parse_exact(text, v) && std::isfinite(v) && v >= 0) return {};
         return "expected a number, 0 or more; got '" + text + "'";
       },
       "NONNEGATIVE");

@@ -16,7 +16,9 @@ Result<World> load_command_scene(const std::string& path) {
 
 void print_scene_warnings(const std::string& scene, const std::vector<SceneWarning>& warnings) {
   for (const SceneWarning& w : warnings) {
-    std::fprintf(stderr, "%s:%s: warning: %s\n", scene.c_str(), w.pointer.c_str(), w.message.c_str());
+    // The root as the loader's errors name it, "/".
+    std::fprintf(stderr, "%s:%s: warning: %s\n", scene.c_str(), w.pointer.empty() ? "/" : w.pointer.c_str(),
+                 w.message.c_str());
   }
 }
 

@@ -134,6 +134,8 @@ view?.setStaticMode($('static-mode').value);
 $('show-normals').onchange = updateContactToggles;
 window.addEventListener('keydown', (e) => {
   if (e.target instanceof HTMLInputElement && e.target.type !== 'range' && e.target.type !== 'checkbox') return;
+  // A menu's own keys choose its entries (the static menu), not frames.
+  if (e.target instanceof HTMLSelectElement) return;
   const keys = { ' ': () => player.toggle(), ArrowLeft: () => player.step(-1), ArrowRight: () => player.step(1),
     Home: () => $('first').onclick(), End: () => $('last').onclick() };
   if (keys[e.key]) {

@@ -36,7 +36,7 @@ void Diagnostics::error(std::string_view pointer, std::string_view reason) {
 }
 
 void Diagnostics::warning(std::string_view pointer, std::string_view reason) {
-  warnings_.push_back({printable(pointer.empty() ? std::string_view("/") : pointer), printable(reason)});
+  warnings_.push_back({printable(pointer), printable(reason)});
 }
 
 void Diagnostics::error_at(std::size_t line, std::size_t column, std::string_view reason) {

@@ -9,7 +9,7 @@
 namespace oba {
 
 struct SceneWarning {
-  std::string pointer;  // JSON pointer (RFC 6901) of the scene entry it is about; "/" for the root
+  std::string pointer;  // JSON pointer (RFC 6901) of the scene entry it is about; "" for the root
   std::string message;  // one line, without the file and pointer
 };
 

@@ -45,8 +45,10 @@
 //   others; after 1,000,000 narrow-phase queries in one frame RD stops with a
 //   warning and every remaining pair is left to OBA.
 // - Memory: parts, pairs (with their narrow-phase caches) and the maps
-//   between them live across frames and are rebuilt only when the bodies or
-//   their shapes change; per frame, only the counts are cleared.
+//   between them live across frames; per frame, only the counts are
+//   cleared. They are rebuilt when the bodies or their shapes change, on
+//   reset_caches(), and when the pairs kept grow past four times those a
+//   frame searches plus 4,096 (docs/hybrid.md).
 #pragma once
 
 #include <array>
