@@ -83,6 +83,22 @@ TEST(Hybrid, OneCollisionPerPairBouncesTheCubeBackWithinTheFrame) {
   EXPECT_LT(scene.body().x.x(), -0.06);
 }
 
+TEST(Hybrid, TheRetroactiveBouncesMomentumQpCountsInTheFrameStatistics) {
+  // The bounce inside the frame is a momentum QP of retroactive detection;
+  // the frame's QP count holds it, as the QP log does.
+  ThinWall scene;
+  scene.world.settings.solver.hybrid_max_collisions = 1;
+  Simulation sim(scene.world);
+  QpLog log;
+  sim.set_qp_log(&log);
+  const FrameStats stats = sim.step();
+  ASSERT_EQ(stats.rd_events, 1);
+  int momentum = 0;
+  for (const QpRecord& r : log.records) momentum += r.stage == QpStage::kMomentum ? 1 : 0;
+  EXPECT_GE(momentum, 1);
+  EXPECT_EQ(stats.qps, static_cast<int>(log.records.size()));
+}
+
 // A cube fired along x at a static wall 1 cm thick, its centre 15 cm from
 // the wall's near face, with the Hybrid scene's settings (c_max = 1,
 // v_min = 0.5 m/s): whatever the speed, retroactive detection bounces it off

@@ -14,11 +14,11 @@
 namespace oba {
 namespace {
 
-TEST(Pendulum, SixSticksSwingWithoutStretchingOrGainingEnergy) {
+// Six sticks 0.5 m long laid out horizontally from the pivot, released at rest.
+World six_stick_pendulum() {
   World w = test::empty_world();
   int previous = -1;
   for (int i = 0; i < 6; ++i) {
-    // Sticks 0.5 m long laid out horizontally from the pivot, released at rest.
     const int s = test::add_box(w, Vec3(0.25, 0.03, 0.03), Vec3(0.25 + 0.5 * i, 0, 0));
     Joint j;
     j.body_a = s;
@@ -28,6 +28,11 @@ TEST(Pendulum, SixSticksSwingWithoutStretchingOrGainingEnergy) {
     w.joints.push_back(j);
     previous = s;
   }
+  return w;
+}
+
+TEST(Pendulum, SixSticksSwingWithoutStretchingOrGainingEnergy) {
+  World w = six_stick_pendulum();
   Simulation sim(w);
   double energy = w.kinetic_energy() + w.potential_energy();
   double first_swing = 0.0, last_swings = 0.0;
@@ -44,6 +49,25 @@ TEST(Pendulum, SixSticksSwingWithoutStretchingOrGainingEnergy) {
   // still swings with a good part of the kinetic energy of its first fall.
   EXPECT_GT(last_swings, 0.2 * first_swing);
   std::printf("kinetic energy peaks: first swing %g J, last 100 frames %g J\n", first_swing, last_swings);
+}
+
+TEST(Pendulum, TheJointCorrectionsAccelerationQpCountsInTheFrameStatistics) {
+  // Each frame solves two acceleration QPs: the joint correction's at the
+  // new positions (Simulation::correct_jointed_velocities) and the stage's.
+  // The frame's QP count holds both, as the QP log does.
+  World w = six_stick_pendulum();
+  Simulation sim(w);
+  QpLog log;
+  sim.set_qp_log(&log);
+  for (int f = 1; f <= 5; ++f) {
+    const size_t first = log.records.size();
+    const FrameStats stats = sim.step();
+    int acceleration = 0;
+    for (size_t k = first; k < log.records.size(); ++k)
+      acceleration += log.records[k].stage == QpStage::kAcceleration ? 1 : 0;
+    EXPECT_GE(acceleration, 2) << "frame " << f;
+    EXPECT_EQ(stats.qps, static_cast<int>(log.records.size() - first)) << "frame " << f;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@ add_library(oba_sim STATIC
   free_flight.cpp
   position_qp.cpp
   position_update.cpp
+  stage_qp.cpp
   response_bodies.cpp
   momentum_update.cpp
   acceleration_update.cpp

@@ -165,19 +165,18 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
   qp::Result result, solved_result;
   bool solved = false;
   build(world, contacts);
-  const auto solve_with = [&](qp::Solver& solver) {
-    result = solve_polished(solver, problem_);
-    ++stats.qps;
-    if (log_ != nullptr) log_->add(QpStage::kAcceleration, problem_, static_cast<int>(contacts.size()), result);
-  };
+  StageQpOptions options;
+  options.stage = QpStage::kAcceleration;
+  options.pairs = static_cast<int>(contacts.size());
   for (int it = 0; it < iterations; ++it) {
-    if (it > 0) solver_->set_warm_start(solved_result.x, solved_result.y, solved_result.z);
-    solve_with(*solver_);
-    // A warm start can leave the interior-point method too close to the
-    // boundary to recover; the cold start is the reference.
-    if (stage_failed(result) && it > 0) solve_with(*solver_);
-    // Rather than leave the bodies in free fall, the reference backend.
-    if (stage_failed(result) && fallback_worthwhile(problem_)) solve_with(fallback_solver(fallback_));
+    if (it > 0) {
+      options.warm_x = &solved_result.x;
+      options.warm_y = &solved_result.y;
+      options.warm_z = &solved_result.z;
+    }
+    // Rather than leave the bodies in free fall, the chain ends with the
+    // reference backend (stage_qp.h).
+    stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
     if (stage_failed(result)) {
       ++stats.warnings;
       break;

@@ -194,19 +194,16 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
   const double rounding = 0.5 * mass * kStaticVelocity * kStaticVelocity;
 
   qp::Result result;
-  const auto solve_with = [&](qp::Solver& solver) {
-    result = solve_polished(solver, problem_);
-    ++stats.qps;
-    if (log_ != nullptr) log_->add(QpStage::kMomentum, problem_, static_cast<int>(contacts.size()), result);
-  };
+  StageQpOptions options;
+  options.stage = QpStage::kMomentum;
+  options.pairs = static_cast<int>(contacts.size());
   bool bounced = true;
   for (Bounce bounce : {Bounce::kRestitution, Bounce::kPlastic, Bounce::kFrictionless, Bounce::kSoft}) {
     // Without a bounce the plastic QP is the one just solved.
     if (bounce == Bounce::kPlastic && !bounced) continue;
     bounced = build(world, contacts, joints, bounce);
-    solve_with(*solver_);
-    // The reference backend before a weaker bounce law (stage_qp.h).
-    if (stage_failed(result) && fallback_worthwhile(problem_)) solve_with(fallback_solver(fallback_));
+    // The reference backend comes before a weaker bounce law (stage_qp.h).
+    stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
     if (!stage_failed(result)) {
       const double after = 0.5 * result.x.dot(problem_.P.selfadjointView<Eigen::Upper>() * result.x);
       if (bounce == Bounce::kFrictionless || bounce == Bounce::kSoft ||

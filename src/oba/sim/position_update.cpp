@@ -48,6 +48,19 @@ double pair_reach(const BodyReach& a, const BodyReach& b, const Vec3& n) {
   return std::max(0.0, (a.shift - b.shift).dot(n)) + a.sweep + b.sweep;
 }
 
+std::vector<Pose> current_poses(const World& world) {
+  std::vector<Pose> p(world.bodies.size());
+  for (size_t i = 0; i < p.size(); ++i) p[i] = world.bodies[i].pose();
+  return p;
+}
+
+void restore(World& world, const std::vector<Pose>& p) {
+  for (size_t i = 0; i < p.size(); ++i) {
+    world.bodies[i].x = p[i].position;
+    world.bodies[i].q = p[i].orientation;
+  }
+}
+
 }  // namespace
 
 PositionUpdate::PositionUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
@@ -146,120 +159,156 @@ void PositionUpdate::apply_step(World& world, const PositionTargets& targets, co
   }
 }
 
-PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets) {
-  const SolverSettings& s = world.settings.solver;
+// The state of one run of the loop of Table 1.
+struct PositionUpdate::Loop {
   PositionUpdateStats stats;
-  pairs_.clear();
-  index_.clear();
-
   std::vector<std::vector<Pose>> history;  // iterates to roll back to
-  std::vector<BodyReach> reach(world.bodies.size());
-  auto current_poses = [&] {
-    std::vector<Pose> p(world.bodies.size());
-    for (size_t i = 0; i < p.size(); ++i) p[i] = world.bodies[i].pose();
-    return p;
-  };
-  auto restore = [&](const std::vector<Pose>& p) {
-    for (size_t i = 0; i < p.size(); ++i) {
-      world.bodies[i].x = p[i].position;
-      world.bodies[i].q = p[i].orientation;
-    }
-  };
-
-  bool last_feasible = true, converged = false, elastic = false;
+  std::vector<BodyReach> reach;
+  bool last_feasible = true, elastic = false;
   double objective_before_step = std::numeric_limits<double>::infinity();
-  std::vector<Pose> best = current_poses();
+  // The iterate with the least overlap beyond the tolerance (then the least
+  // objective), kept for a loop that stops at its cap.
+  std::vector<Pose> best;
   double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
-  double excess = 0.0;
-  qp::Result last_result;  // the last successful QP and its layout, for polish_guess
+  double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
+  qp::Result last_result;   // the last successful QP and its layout, for polish_guess
   PositionQp::Layout last_layout;
   Eigen::VectorXd guess_y, guess_z;
+};
+
+PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets) {
+  const SolverSettings& s = world.settings.solver;
+  pairs_.clear();
+  index_.clear();
+  Loop loop;
+  loop.reach.resize(world.bodies.size());
+  loop.best = current_poses(world);
+  bool converged = false;
   for (int iteration = 0;; ++iteration) {
-    for (size_t i = 0; i < world.bodies.size(); ++i) reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
-    const int added = detect(world, reach, excess);
+    const int added = find_pairs(world, targets, loop);
     const double objective_now = objective(world, targets);
-    const double positive_excess = std::max(0.0, excess);
-    if (positive_excess < best_excess || (positive_excess == best_excess && objective_now < best_objective)) {
-      best = current_poses();
-      best_excess = positive_excess;
-      best_objective = objective_now;
-    }
-    // At the targets (objective zero) nothing can improve: one QP suffices.
-    const bool unchanged = objective_now <= kObjectiveFloor ||
-                           std::abs(objective_before_step - objective_now) <=
-                               s.improvement_tolerance * std::max(objective_before_step, objective_now) + kObjectiveFloor;
-    if (iteration > 0 && last_feasible && added == 0 && excess <= 0.0 && unchanged) {
+    remember_best(world, objective_now, loop);
+    if (iteration > 0 && has_converged(loop, added, objective_now, s.improvement_tolerance)) {
       converged = true;
       break;
     }
-    if (stats.qps >= s.max_position_iterations) break;
+    if (loop.stats.iterations >= s.max_position_iterations) break;
 
-    qp_builder_.build(world, targets, pairs_, elastic, problem_);
+    qp_builder_.build(world, targets, pairs_, loop.elastic, problem_);
     if (problem_.num_variables() == 0) {
       // Nothing constrains any body: every one goes to its target.
       apply_step(world, targets, Eigen::VectorXd());
       converged = true;
       break;
     }
-    // The last QP's duals, carried to this QP's rows (new pairs and critical
-    // vertices get none) and read at x = 0, where this QP starts, usually
-    // name its active set, or come within a few rows of it: polish_guess
-    // then replaces the interior-point solve by a few factorisations. The
-    // tail of a pressed pile, where each QP moves the bodies a little less,
-    // is made of such QPs (docs/position-update.md).
     qp::Result result;
-    const bool guessed = s.active_set_guess && last_feasible && last_result.x.size() > 0 &&
-                         qp_builder_.carry_duals(last_layout, last_result.y, last_result.z, guess_y, guess_z) &&
-                         qp::polish_guess(problem_, Eigen::VectorXd::Zero(problem_.num_variables()), guess_y,
-                                          guess_z, result);
-    if (!guessed) {
-      result = solve_polished(*solver_, problem_, kStalledGap);
-      // The interior-point method can stall on a degenerate QP, as on the
-      // response stages' (stage_qp.h): the reference backend gets a try,
-      // on QPs small enough for it (fallback_worthwhile), before the loop
-      // takes the QP for infeasible.
-      if (stage_failed(result) && result.status != qp::Status::PrimalInfeasible && fallback_worthwhile(problem_)) {
-        result = solve_polished(fallback_solver(fallback_), problem_, kStalledGap);
-      }
-    }
-    ++stats.qps;
-    if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, static_cast<int>(pairs_.size()), result);
+    solve_step(s.active_set_guess, loop, result);
+    ++loop.stats.iterations;
     if (!stage_failed(result)) {
-      qp_builder_.read_loads(result.y, pairs_);
-      last_result = result;
-      last_layout = qp_builder_.layout();
-      history.push_back(current_poses());
-      apply_step(world, targets, result.x);
-      objective_before_step = objective_now;
-      last_feasible = true;
+      take_step(world, targets, result, objective_now, loop);
       continue;
     }
-    // Infeasible (or the solver gave up): roll back one iterate, keeping S and C.
-    last_feasible = false;
-    if (result.status != qp::Status::PrimalInfeasible) ++stats.warnings;
-    if (!history.empty()) {
-      restore(history.back());
-      history.pop_back();
-      ++stats.rollbacks;
-    } else if (!elastic) {
-      elastic = true;
-      ++stats.warnings;
-    } else {
-      break;  // even the elastic QP failed: keep the frame's start
-    }
+    if (!roll_back(world, result, loop)) break;
   }
+  return finish(world, targets, converged, loop);
+}
 
+int PositionUpdate::find_pairs(const World& world, const PositionTargets& targets, Loop& loop) {
+  for (size_t i = 0; i < world.bodies.size(); ++i)
+    loop.reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
+  return detect(world, loop.reach, loop.excess);
+}
+
+void PositionUpdate::remember_best(const World& world, double objective_now, Loop& loop) {
+  const double positive_excess = std::max(0.0, loop.excess);
+  if (positive_excess < loop.best_excess ||
+      (positive_excess == loop.best_excess && objective_now < loop.best_objective)) {
+    loop.best = current_poses(world);
+    loop.best_excess = positive_excess;
+    loop.best_objective = objective_now;
+  }
+}
+
+bool PositionUpdate::has_converged(const Loop& loop, int added, double objective_now, double improvement_tolerance) {
+  // At the targets (objective zero) nothing can improve: one QP suffices.
+  const double before = loop.objective_before_step;
+  const bool unchanged = objective_now <= kObjectiveFloor ||
+                         std::abs(before - objective_now) <=
+                             improvement_tolerance * std::max(before, objective_now) + kObjectiveFloor;
+  return loop.last_feasible && added == 0 && loop.excess <= 0.0 && unchanged;
+}
+
+void PositionUpdate::solve_step(bool active_set_guess, Loop& loop, qp::Result& result) {
+  // The last QP's duals, carried to this QP's rows (new pairs and critical
+  // vertices get none) and read at x = 0, where this QP starts, usually
+  // name its active set, or come within a few rows of it: polish_guess
+  // then replaces the interior-point solve by a few factorisations. The
+  // tail of a pressed pile, where each QP moves the bodies a little less,
+  // is made of such QPs (docs/position-update.md).
+  const bool guessed =
+      active_set_guess && loop.last_feasible && loop.last_result.x.size() > 0 &&
+      qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z, loop.guess_y,
+                              loop.guess_z) &&
+      qp::polish_guess(problem_, Eigen::VectorXd::Zero(problem_.num_variables()), loop.guess_y, loop.guess_z,
+                       result);
+  const int pairs = static_cast<int>(pairs_.size());
+  if (guessed) {
+    ++loop.stats.qps;
+    if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, pairs, result);
+    return;
+  }
+  // The interior-point method can stall on a degenerate QP, as on the
+  // response stages' (stage_qp.h): the reference backend gets a try, on QPs
+  // small enough for it, unless the QP is proven infeasible, which the loop
+  // answers by rolling back.
+  StageQpOptions options;
+  options.stage = QpStage::kPosition;
+  options.pairs = pairs;
+  options.stalled_gap = kStalledGap;
+  options.infeasibility_is_final = true;
+  loop.stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
+}
+
+void PositionUpdate::take_step(World& world, const PositionTargets& targets, const qp::Result& result,
+                               double objective_now, Loop& loop) {
+  qp_builder_.read_loads(result.y, pairs_);
+  loop.last_result = result;
+  loop.last_layout = qp_builder_.layout();
+  loop.history.push_back(current_poses(world));
+  apply_step(world, targets, result.x);
+  loop.objective_before_step = objective_now;
+  loop.last_feasible = true;
+}
+
+bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loop) {
+  // Infeasible (or the solver gave up): roll back one iterate, keeping S and C.
+  loop.last_feasible = false;
+  if (result.status != qp::Status::PrimalInfeasible) ++loop.stats.warnings;
+  if (!loop.history.empty()) {
+    restore(world, loop.history.back());
+    loop.history.pop_back();
+    ++loop.stats.rollbacks;
+  } else if (!loop.elastic) {
+    loop.elastic = true;
+    ++loop.stats.warnings;
+  } else {
+    return false;  // even the elastic QP failed: keep the frame's start
+  }
+  return true;
+}
+
+PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& targets, bool converged,
+                                           Loop& loop) {
+  PositionUpdateStats& stats = loop.stats;
   if (!converged) {
     stats.hit_iteration_cap = true;
     ++stats.warnings;
-    if (excess > 0.0 && best_excess < excess) {
-      restore(best);
-      for (size_t i = 0; i < world.bodies.size(); ++i) reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
-      detect(world, reach, excess);
+    if (loop.excess > 0.0 && loop.best_excess < loop.excess) {
+      restore(world, loop.best);
+      find_pairs(world, targets, loop);
     }
   }
-  stats.elastic = elastic;
-  stats.iterations = stats.qps;
+  stats.elastic = loop.elastic;
   stats.close_pairs = static_cast<int>(pairs_.size());
   for (const ClosePair& p : pairs_) {
     stats.critical_vertices += static_cast<int>(p.critical_a.size() + p.critical_b.size());

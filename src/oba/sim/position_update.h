@@ -58,9 +58,9 @@ struct BodyReach {
 struct PositionUpdateStats {
   int close_pairs = 0;
   int critical_vertices = 0;
-  int qps = 0;
+  int qps = 0;         // QPs solved, a Clp retry included (stage_qp.h)
   int rollbacks = 0;
-  int iterations = 0;
+  int iterations = 0;  // steps of the loop: QPs not counting retries
   int warnings = 0;          // iteration cap hit, elastic fallback, solver trouble
   bool hit_iteration_cap = false;
   bool elastic = false;
@@ -103,6 +103,24 @@ class PositionUpdate {
   // number of critical vertices added and sets the deepest overlap.
   int detect(const World& world, const std::vector<BodyReach>& reach, double& max_overlap);
   void apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x);
+
+  // The steps of run, the loop of Table 1, on its state.
+  struct Loop;
+  // Each body's reach towards its target, then detect: returns the critical vertices added.
+  int find_pairs(const World& world, const PositionTargets& targets, Loop& loop);
+  // Keeps the current iterate if it overlaps least so far.
+  static void remember_best(const World& world, double objective_now, Loop& loop);
+  // The stopping rule: feasible, no new critical vertex, no overlap, and the objective unchanged.
+  static bool has_converged(const Loop& loop, int added, double objective_now, double improvement_tolerance);
+  // The QP of problem_: from the last QP's active set, or by the stage-QP driver.
+  void solve_step(bool active_set_guess, Loop& loop, qp::Result& result);
+  // Moves the bodies by a solved QP's step.
+  void take_step(World& world, const PositionTargets& targets, const qp::Result& result, double objective_now,
+                 Loop& loop);
+  // After a failed QP: back one iterate, or on to the elastic QP; false when even that failed.
+  static bool roll_back(World& world, const qp::Result& result, Loop& loop);
+  // After the loop: the best iterate if it stopped at its cap, and the statistics.
+  PositionUpdateStats finish(World& world, const PositionTargets& targets, bool converged, Loop& loop);
 
   std::unique_ptr<qp::Solver> solver_;
   std::unique_ptr<qp::Solver> fallback_;  // stage_qp.h's fallback_solver, made on first need

@@ -306,7 +306,9 @@ void RetroactiveDetection::collide(World& world, const Event& e) {
     return;
   }
 
-  momentum_.apply(world, contacts_, {});
+  const MomentumUpdateStats impulse = momentum_.apply(world, contacts_, {});
+  stats_.qps += impulse.qps;
+  stats_.warnings += impulse.warnings;
   ++stats_.events;
   collisions_.push_back({e.time, a, b, static_cast<int>(contacts_.size()), v_minus,
                          contact_normal_velocity(world, contacts_[static_cast<size_t>(deepest)])});

@@ -87,7 +87,8 @@ struct RetroactiveStats {
   int resting_pairs = 0;    // searches that found the pair in resting, sliding or rolling contact
   int pairs = 0;            // pairs of parts that took at least one step
   int queries = 0;          // narrow-phase queries: the steps and the collisions' own
-  int warnings = 0;         // the query budget ran out
+  int qps = 0;              // momentum QPs of the collisions' impulses
+  int warnings = 0;         // the query budget ran out, or a collision's momentum QP failed
   double seconds = 0.0;
 };
 

@@ -69,11 +69,11 @@ void Simulation::move_animated_bodies(double time) {
   }
 }
 
-void Simulation::correct_jointed_velocities(double dt) {
+AccelerationUpdateStats Simulation::correct_jointed_velocities(double dt) {
   const std::vector<std::pair<Vec3, Vec3>>& before = accelerations_before_;
   // The accelerations of the linked bodies at the new positions, from the
   // joint rows alone (the contacts are braced by the momentum update next).
-  acceleration_.apply(world_, {});
+  const AccelerationUpdateStats joint_stats = acceleration_.apply(world_, {});
   for (size_t i = 0; i < world_.bodies.size(); ++i) {
     Body& b = world_.bodies[i];
     if (!b.is_dynamic()) continue;
@@ -85,6 +85,7 @@ void Simulation::correct_jointed_velocities(double dt) {
     b.a = before[i].first;
     b.alpha = before[i].second;
   }
+  return joint_stats;
 }
 
 int Simulation::group_of(int body) {
@@ -185,6 +186,7 @@ FrameStats Simulation::step() {
     stats.rd_events = rd.events;
     stats.rd_seconds = rd.seconds;
     stats.warnings += rd.warnings;
+    stats.qps += rd.qps;
   }
   move_animated_bodies(world_.time + dt);
 
@@ -193,7 +195,9 @@ FrameStats Simulation::step() {
   contacts_ = position_.find_contacts(world_);
   stats.position_seconds = seconds_since(position_start) - stats.rd_seconds;
 
-  if (!world_.joints.empty()) correct_jointed_velocities(dt);
+  // The joint correction's QP counts with the acceleration stage's.
+  const AccelerationUpdateStats joint = world_.joints.empty() ? AccelerationUpdateStats{}
+                                                              : correct_jointed_velocities(dt);
 
   // Apply impulses, then calculate new body accelerations.
   const MomentumUpdateStats momentum = momentum_.apply(world_, contacts_);
@@ -209,12 +213,12 @@ FrameStats Simulation::step() {
   stats.critical_vertices = position.critical_vertices;
   stats.collisions = momentum.collisions;
   stats.contacts = static_cast<int>(contacts_.size());
-  stats.qps = position.qps + momentum.qps + acceleration.qps;
+  stats.qps += position.qps + momentum.qps + joint.qps + acceleration.qps;
   stats.rollbacks = position.rollbacks;
   stats.position_iterations = position.iterations;
   stats.momentum_seconds = momentum.seconds;
-  stats.acceleration_seconds = acceleration.seconds;
-  stats.warnings += position.warnings + momentum.warnings + acceleration.warnings;
+  stats.acceleration_seconds = joint.seconds + acceleration.seconds;
+  stats.warnings += position.warnings + momentum.warnings + joint.warnings + acceleration.warnings;
   stats.kinetic_energy = world_.kinetic_energy();
   stats.potential_energy = world_.potential_energy();
   stats.seconds = seconds_since(start);

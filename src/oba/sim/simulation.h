@@ -58,7 +58,8 @@ class Simulation {
   // Velocity Verlet for bodies linked by joints: their velocities before the
   // impulses take the mean of the accelerations at the old and the new
   // positions (docs/contact-response.md: the pendulum's energy).
-  void correct_jointed_velocities(double dt);
+  // Returns the statistics of its acceleration QP.
+  AccelerationUpdateStats correct_jointed_velocities(double dt);
   // Takes from each group of bodies linked by close pairs, contacts or joints the energy
   // that the frame gave it beyond its energy at the frame's start, by
   // scaling the group's velocities (docs/contact-response.md: the energy

@@ -7,6 +7,7 @@
 #include "oba/qp/isolated_solver.h"
 #include "oba/qp/polish.h"
 #include "oba/qp/solver.h"
+#include "oba/sim/qp_log.h"
 
 namespace oba {
 
@@ -104,5 +105,31 @@ inline qp::Solver& fallback_solver(std::unique_ptr<qp::Solver>& fallback) {
                                                     kFallbackWallSeconds);
   return *fallback;
 }
+
+// How one stage QP goes through the chain of solve_stage_qp.
+struct StageQpOptions {
+  QpStage stage = QpStage::kPosition;
+  int pairs = 0;  // close pairs or contacts, for the log
+  double stalled_gap = kResponseStalledGap;
+  // A warm start for the first solve (all three empty: none). A failed warm
+  // solve is solved again cold: a warm start can leave the interior-point
+  // method too close to the boundary to recover, and the cold start is the
+  // reference.
+  const Eigen::VectorXd* warm_x = nullptr;
+  const Eigen::VectorXd* warm_y = nullptr;
+  const Eigen::VectorXd* warm_z = nullptr;
+  // Whether a proven infeasibility is the answer (the position update rolls
+  // back on it) rather than a failure for Clp to retry.
+  bool infeasibility_is_final = false;
+};
+
+// The one driver of every stage QP: solve_polished by `solver` (warm, then
+// cold if that fails), then, if the QP is still unsolved and small enough
+// (fallback_worthwhile), by the reference backend made in `fallback` on
+// first need. Each solve is logged to `log` (when set) and counted: the
+// return value is the number of QPs solved, which the stage adds to the
+// frame statistics. `result` is the last solve's.
+int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, QpLog* log,
+                   const qp::Problem& problem, const StageQpOptions& options, qp::Result& result);
 
 }  // namespace oba

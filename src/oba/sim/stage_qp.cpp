@@ -1,0 +1,22 @@
+#include "oba/sim/stage_qp.h"
+
+namespace oba {
+
+int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, QpLog* log,
+                   const qp::Problem& problem, const StageQpOptions& options, qp::Result& result) {
+  int qps = 0;
+  const auto solve_with = [&](qp::Solver& s) {
+    result = solve_polished(s, problem, options.stalled_gap);
+    ++qps;
+    if (log != nullptr) log->add(options.stage, problem, options.pairs, result);
+  };
+  const bool warm = options.warm_x != nullptr;
+  if (warm) solver.set_warm_start(*options.warm_x, *options.warm_y, *options.warm_z);
+  solve_with(solver);
+  if (stage_failed(result) && warm) solve_with(solver);
+  const bool final_answer = options.infeasibility_is_final && result.status == qp::Status::PrimalInfeasible;
+  if (stage_failed(result) && !final_answer && fallback_worthwhile(problem)) solve_with(fallback_solver(fallback));
+  return qps;
+}
+
+}  // namespace oba
