@@ -25,6 +25,27 @@ constexpr double kCentringFloor = 1e-3;
 // A finite E entry bigger than this means "row inactive"; it keeps K finite.
 constexpr double kMaxInverseWeight = 1e20;
 
+// The stall rule: accurate already, but no longer cutting the distance to
+// the tolerances by a tenth (the gap of large problems can sit at rounding
+// level, a few times eps_gap, for dozens of iterations) for
+// settings.stall_iterations iterations in a row.
+class StallWatch {
+ public:
+  bool stalled(const Residuals& res, const Settings& settings) {
+    const double ratio = std::max({res.primal_relative / settings.eps_primal, res.dual_relative / settings.eps_dual,
+                                   res.gap_relative / settings.eps_gap});
+    const bool accurate = res.primal_relative <= settings.stall_accuracy &&
+                          res.dual_relative <= settings.stall_accuracy && res.gap_relative <= settings.stall_accuracy;
+    stalled_ = accurate && ratio > 0.9 * best_ratio_ ? stalled_ + 1 : 0;
+    best_ratio_ = std::min(best_ratio_, ratio);
+    return settings.stall_iterations > 0 && stalled_ >= settings.stall_iterations;
+  }
+
+ private:
+  double best_ratio_ = std::numeric_limits<double>::infinity();
+  int stalled_ = 0;
+};
+
 }  // namespace
 
 void InteriorPointSolver::set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) {
@@ -245,6 +266,57 @@ Result InteriorPointSolver::solve(const Problem& problem) {
     return result;
   }
 
+  start_iterate(problem);
+
+  Status status = Status::IterationLimit;
+  int iteration = 0;
+  StallWatch stall;
+  for (;; ++iteration) {
+    compute_residuals_scaled();
+    recover(form_, problem, x_, y_hat_, result.x, result.y, result.z);
+    result.residuals = compute_residuals(problem, result.x, result.y, result.z);
+    const Residuals& res = result.residuals;
+    const double mu = complementarity();
+    if (settings.verbose)
+      std::fprintf(stderr, "%3d  obj %+.10e  pres %.2e  dres %.2e  gap %.2e  mu %.2e  scaled rd %.2e  kkt err %.1e\n", iteration,
+                   res.primal_objective, res.primal_relative, res.dual_relative, res.gap_relative, mu, r_d_.lpNorm<Eigen::Infinity>(), last_solve_error_);
+    if (converged(res)) {
+      status = Status::Optimal;
+      break;
+    }
+    if (primal_infeasibility_certificate()) {
+      status = Status::PrimalInfeasible;
+      break;
+    }
+    if (stall.stalled(res, settings)) break;
+    if (iteration >= settings.max_iterations || elapsed() > settings.time_limit_seconds) break;
+    if (!factorize()) {
+      status = Status::NumericalFailure;
+      break;
+    }
+    // Mehrotra's predictor-corrector: both directions from one factorisation.
+    correct(centring_target(mu));
+    if (!combined_.x.allFinite()) {
+      status = Status::NumericalFailure;
+      break;
+    }
+    if (dual_infeasibility_certificate(combined_.x)) {
+      status = Status::DualInfeasible;
+      break;
+    }
+    take_step();
+  }
+
+  result.status = status;
+  result.iterations = iteration;
+  result.objective = problem.objective(result.x);
+  result.seconds = elapsed();
+  return result;
+}
+
+void InteriorPointSolver::start_iterate(const Problem& problem) {
+  const int n = form_.n;
+  const int m = form_.m;
   has_lo_.resize(total_);
   has_hi_.resize(total_);
   is_eq_.resize(total_);
@@ -272,93 +344,53 @@ Result InteriorPointSolver::solve(const Problem& problem) {
   kkt_.setup(form_.P, form_.A);
   if (!(has_warm_start_ && warm_initialise(problem))) initialise();
   has_warm_start_ = false;
+}
 
-  Status status = Status::IterationLimit;
-  int iteration = 0;
-  double best_ratio = std::numeric_limits<double>::infinity();
-  int stalled = 0;
-  for (;; ++iteration) {
-    compute_residuals_scaled();
-    recover(form_, problem, x_, y_hat_, result.x, result.y, result.z);
-    result.residuals = compute_residuals(problem, result.x, result.y, result.z);
-    const Residuals& res = result.residuals;
-    const double mu = complementarity();
-    if (settings.verbose)
-      std::fprintf(stderr, "%3d  obj %+.10e  pres %.2e  dres %.2e  gap %.2e  mu %.2e  scaled rd %.2e  kkt err %.1e\n", iteration,
-                   res.primal_objective, res.primal_relative, res.dual_relative, res.gap_relative, mu, r_d_.lpNorm<Eigen::Infinity>(), last_solve_error_);
-    if (res.primal_relative <= settings.eps_primal && res.dual_relative <= settings.eps_dual &&
-        res.gap_relative <= settings.eps_gap) {
-      status = Status::Optimal;
-      break;
-    }
-    if (primal_infeasibility_certificate()) {
-      status = Status::PrimalInfeasible;
-      break;
-    }
-    // Stall: accurate already, but no longer cutting the distance to the
-    // tolerances by a tenth (the gap of large problems can sit at rounding
-    // level, a few times eps_gap, for dozens of iterations).
-    const double ratio = std::max({res.primal_relative / settings.eps_primal, res.dual_relative / settings.eps_dual,
-                                   res.gap_relative / settings.eps_gap});
-    const bool accurate = res.primal_relative <= settings.stall_accuracy &&
-                          res.dual_relative <= settings.stall_accuracy && res.gap_relative <= settings.stall_accuracy;
-    stalled = accurate && ratio > 0.9 * best_ratio ? stalled + 1 : 0;
-    best_ratio = std::min(best_ratio, ratio);
-    if (settings.stall_iterations > 0 && stalled >= settings.stall_iterations) break;
-    if (iteration >= settings.max_iterations || elapsed() > settings.time_limit_seconds) break;
-    if (!factorize()) {
-      status = Status::NumericalFailure;
-      break;
-    }
+bool InteriorPointSolver::converged(const Residuals& res) const {
+  return res.primal_relative <= settings.eps_primal && res.dual_relative <= settings.eps_dual &&
+         res.gap_relative <= settings.eps_gap;
+}
 
-    // Predictor: the affine-scaling direction (no centring).
-    rc_lo_ = s_lo_.cwiseProduct(z_lo_);
-    rc_hi_ = s_hi_.cwiseProduct(z_hi_);
-    solve_direction(rc_lo_, rc_hi_, affine_);
-    double sigma = 0.0;
-    if (sides_ > 0 && mu > 0.0) {
-      const double alpha_aff = max_step(affine_);
-      const double mu_aff = ((s_lo_ + alpha_aff * affine_.s_lo).dot(z_lo_ + alpha_aff * affine_.z_lo) +
-                             (s_hi_ + alpha_aff * affine_.s_hi).dot(z_hi_ + alpha_aff * affine_.z_hi)) /
-                            sides_;
-      sigma = std::clamp(std::pow(mu_aff / mu, 3), 0.0, 1.0);
-    }
-    // Centring target. Mehrotra's σμ, but not far below the infeasibility:
-    // once complementarity outruns the residuals, the diagonals z/s grow
-    // without bound, the KKT solves lose the digits the residuals need, and
-    // the method stalls with μ → 0 and r_d fixed (seen on QBEACONF).
-    const double infeasibility = std::max({r_d_.lpNorm<Eigen::Infinity>(), r_lo_.lpNorm<Eigen::Infinity>(),
-                                           r_hi_.lpNorm<Eigen::Infinity>(), r_eq_.lpNorm<Eigen::Infinity>()});
-    const double target = std::max(sigma * mu, std::min(mu, kCentringFloor * infeasibility));
-    // Corrector: centring plus Mehrotra's second-order term, same factorisation.
-    for (int k = 0; k < total_; ++k) {
-      rc_lo_[k] = has_lo_[k] * (s_lo_[k] * z_lo_[k] + affine_.s_lo[k] * affine_.z_lo[k] - target);
-      rc_hi_[k] = has_hi_[k] * (s_hi_[k] * z_hi_[k] + affine_.s_hi[k] * affine_.z_hi[k] - target);
-    }
-    solve_direction(rc_lo_, rc_hi_, combined_);
-    if (!combined_.x.allFinite()) {
-      status = Status::NumericalFailure;
-      break;
-    }
-    if (dual_infeasibility_certificate(combined_.x)) {
-      status = Status::DualInfeasible;
-      break;
-    }
-    const double alpha = sides_ > 0 ? std::min(1.0, kStepFraction * max_step(combined_)) : 1.0;
-    x_ += alpha * combined_.x;
-    s_lo_ += alpha * combined_.s_lo;
-    z_lo_ += alpha * combined_.z_lo;
-    s_hi_ += alpha * combined_.s_hi;
-    z_hi_ += alpha * combined_.z_hi;
-    for (int k = 0; k < total_; ++k)
-      y_hat_[k] = is_eq_[k] != 0.0 ? y_hat_[k] + alpha * combined_.y_eq[k] : z_lo_[k] - z_hi_[k];
+double InteriorPointSolver::centring_target(double mu) {
+  // Predictor: the affine-scaling direction (no centring).
+  rc_lo_ = s_lo_.cwiseProduct(z_lo_);
+  rc_hi_ = s_hi_.cwiseProduct(z_hi_);
+  solve_direction(rc_lo_, rc_hi_, affine_);
+  double sigma = 0.0;
+  if (sides_ > 0 && mu > 0.0) {
+    const double alpha_aff = max_step(affine_);
+    const double mu_aff = ((s_lo_ + alpha_aff * affine_.s_lo).dot(z_lo_ + alpha_aff * affine_.z_lo) +
+                           (s_hi_ + alpha_aff * affine_.s_hi).dot(z_hi_ + alpha_aff * affine_.z_hi)) /
+                          sides_;
+    sigma = std::clamp(std::pow(mu_aff / mu, 3), 0.0, 1.0);
   }
+  // Centring target. Mehrotra's σμ, but not far below the infeasibility:
+  // once complementarity outruns the residuals, the diagonals z/s grow
+  // without bound, the KKT solves lose the digits the residuals need, and
+  // the method stalls with μ → 0 and r_d fixed (seen on QBEACONF).
+  const double infeasibility = std::max({r_d_.lpNorm<Eigen::Infinity>(), r_lo_.lpNorm<Eigen::Infinity>(),
+                                         r_hi_.lpNorm<Eigen::Infinity>(), r_eq_.lpNorm<Eigen::Infinity>()});
+  return std::max(sigma * mu, std::min(mu, kCentringFloor * infeasibility));
+}
 
-  result.status = status;
-  result.iterations = iteration;
-  result.objective = problem.objective(result.x);
-  result.seconds = elapsed();
-  return result;
+void InteriorPointSolver::correct(double target) {
+  // Corrector: centring plus Mehrotra's second-order term, same factorisation.
+  for (int k = 0; k < total_; ++k) {
+    rc_lo_[k] = has_lo_[k] * (s_lo_[k] * z_lo_[k] + affine_.s_lo[k] * affine_.z_lo[k] - target);
+    rc_hi_[k] = has_hi_[k] * (s_hi_[k] * z_hi_[k] + affine_.s_hi[k] * affine_.z_hi[k] - target);
+  }
+  solve_direction(rc_lo_, rc_hi_, combined_);
+}
+
+void InteriorPointSolver::take_step() {
+  const double alpha = sides_ > 0 ? std::min(1.0, kStepFraction * max_step(combined_)) : 1.0;
+  x_ += alpha * combined_.x;
+  s_lo_ += alpha * combined_.s_lo;
+  z_lo_ += alpha * combined_.z_lo;
+  s_hi_ += alpha * combined_.s_hi;
+  z_hi_ += alpha * combined_.z_hi;
+  for (int k = 0; k < total_; ++k)
+    y_hat_[k] = is_eq_[k] != 0.0 ? y_hat_[k] + alpha * combined_.y_eq[k] : z_lo_[k] - z_hi_[k];
 }
 
 }  // namespace oba::qp

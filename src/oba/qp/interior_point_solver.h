@@ -44,6 +44,15 @@ class InteriorPointSolver final : public Solver {
     Eigen::VectorXd x, y_eq, s_lo, z_lo, s_hi, z_hi;
   };
 
+  // The steps of solve, Mehrotra's predictor-corrector method: the sides of
+  // each row and the starting point (cold, or from the warm start), the
+  // optimality test, the predictor (the affine direction) giving the
+  // centring target, the corrector (the combined direction) and the step.
+  void start_iterate(const Problem& problem);
+  bool converged(const Residuals& res) const;
+  double centring_target(double mu);
+  void correct(double target);
+  void take_step();
   void initialise();
   bool warm_initialise(const Problem& problem);
   void compute_residuals_scaled();
