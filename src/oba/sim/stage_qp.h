@@ -1,4 +1,5 @@
-// How the three stages solve their QPs: tight tolerances, then polishing.
+// How the three stages solve their QPs: tight tolerances, polishing, the Clp
+// fallback, all through one driver (solve_stage_qp).
 #pragma once
 
 #include <algorithm>
@@ -111,7 +112,7 @@ struct StageQpOptions {
   QpStage stage = QpStage::kPosition;
   int pairs = 0;  // close pairs or contacts, for the log
   double stalled_gap = kResponseStalledGap;
-  // A warm start for the first solve (all three empty: none). A failed warm
+  // A warm start for the first solve (null: none). A failed warm
   // solve is solved again cold: a warm start can leave the interior-point
   // method too close to the boundary to recover, and the cold start is the
   // reference.
