@@ -70,6 +70,12 @@ int run(const RunOptions& opt) {
     checkpoint = std::move(cp).value();
     scene = checkpoint->scene;
     checkpoint_every = checkpoint->checkpoint_every;
+    // The earlier frames' contact rows would be missing.
+    if (opt.contacts && !checkpoint->contacts)
+      return fail("resume " + out.string(),
+                  "--contacts: the run was started without it, so contacts.csv lacks its first " +
+                      std::to_string(checkpoint->frame) + " frames; rerun the scene with --contacts",
+                  kExitUsage);
   } else {
     out = opt.out.empty() ? std::filesystem::path("out") / std::filesystem::path(opt.scene).stem()
                           : std::filesystem::path(opt.out);
@@ -84,15 +90,17 @@ int run(const RunOptions& opt) {
   World world = std::move(loaded).value().world;
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
   if (opt.v_min) world.settings.solver.hybrid_min_velocity = *opt.v_min;
+  // A resumed run writes contacts.csv as the run it continues did.
+  const bool contacts = checkpoint ? checkpoint->contacts : opt.contacts;
   const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;
 
   std::optional<RunOutputs> outputs;
   if (checkpoint) {
-    auto resumed = RunOutputs::resume(out, *checkpoint, world, FrameStats::kColumns, opt.contacts);
+    auto resumed = RunOutputs::resume(out, *checkpoint, world, FrameStats::kColumns);
     if (!resumed.ok()) return fail("resume " + out.string(), resumed.error(), kExitBadInput);
     outputs.emplace(std::move(resumed).value());
   } else {
-    auto created = RunOutputs::create(out, world, FrameStats::kColumns, opt.contacts);
+    auto created = RunOutputs::create(out, world, FrameStats::kColumns, contacts);
     if (!created.ok()) return fail(created.error(), kExitFailure);
     outputs.emplace(std::move(created).value());
   }
@@ -136,6 +144,7 @@ int run(const RunOptions& opt) {
       cp.scene = scene_abs;
       cp.frames_total = frames;
       cp.checkpoint_every = checkpoint_every;
+      cp.contacts = contacts;
       if (auto r = write_checkpoint(out / kCheckpointFile, cp); !r.ok()) return fail("checkpoint", r.error(), kExitFailure);
       sim.reset_caches();
     }

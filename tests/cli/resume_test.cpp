@@ -67,6 +67,29 @@ TEST(Resume, StoppedAndResumedRunEqualsUninterruptedOne) {
   EXPECT_GT(a.value().rows[35][static_cast<size_t>(a.value().column("contacts"))], 0);
 }
 
+// The contacts of the frames before the checkpoint are kept, those after it
+// recomputed; the resume needs no --contacts: it goes on as the run did.
+TEST(Resume, KeepsContactsCsvByteIdenticalToAnUninterruptedRun) {
+  const fs::path whole = fresh_dir("contacts_whole"), part = fresh_dir("contacts_part");
+  ASSERT_EQ(oba("run " + kStack + " -q --frames 36 --contacts --checkpoint-every 12 --out " + whole.string()), 0);
+  ASSERT_EQ(oba("run " + kStack + " -q --frames 30 --contacts --checkpoint-every 12 --out " + part.string()), 0);
+  { std::ofstream(part / "contacts.csv", std::ios::app) << "31,cube"; }  // killed mid-write
+  ASSERT_EQ(oba("run -q --resume " + part.string() + " --frames 36"), 0);
+  const std::string contacts = slurp(whole / "contacts.csv");
+  EXPECT_NE(contacts.find("\n20,"), std::string::npos);  // rows before the checkpoint at 24
+  EXPECT_TRUE(contacts == slurp(part / "contacts.csv"));
+  EXPECT_FALSE(fs::exists(part / "contacts.csv.resume"));
+}
+
+TEST(Resume, RefusesContactsForARunStartedWithoutThem) {
+  const fs::path dir = fresh_dir("contacts_late"), out = dir / "out";
+  ASSERT_EQ(oba("run " + kStack + " -q --frames 6 --checkpoint-every 3 --out " + out.string()), 0);
+  const oba_cli_test::CommandOutput o = oba_cli_test::run_oba("run -q --resume " + out.string() + " --contacts", dir);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("--contacts: the run was started without it"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(out / "contacts.csv"));
+}
+
 TEST(Resume, RefusesAFolderWithoutCheckpoint) {
   const fs::path dir = fresh_dir("none");
   EXPECT_EQ(oba("run -q --resume " + dir.string()), 3);

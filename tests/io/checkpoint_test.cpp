@@ -18,6 +18,7 @@ Checkpoint awkward_checkpoint() {
   c.scene = "/tmp/a scene with spaces/stack.json";
   c.frames_total = 600;
   c.checkpoint_every = 25;
+  c.contacts = true;
   c.frame = 75;
   c.time = 75.0 / 30.0;  // not a short decimal
   CheckpointBody b;
@@ -46,6 +47,7 @@ TEST(Checkpoint, TextRoundTripsEveryBit) {
   EXPECT_EQ(d.scene, c.scene);
   EXPECT_EQ(d.frames_total, 600);
   EXPECT_EQ(d.checkpoint_every, 25);
+  EXPECT_TRUE(d.contacts);
   EXPECT_EQ(d.frame, 75);
   EXPECT_EQ(d.time, c.time);
   ASSERT_EQ(d.bodies.size(), 2u);
@@ -88,6 +90,10 @@ TEST(Checkpoint, MalformedTextNamesTheLine) {
   std::string inf = text;
   inf.replace(inf.find(" 0x1p+2"), 7, " inf");
   EXPECT_FALSE(parse_checkpoint(inf).ok());
+  // Whether the run writes contacts.csv is 0 or 1.
+  std::string contacts = text;
+  contacts.replace(contacts.find("contacts 1"), 10, "contacts 2");
+  EXPECT_FALSE(parse_checkpoint(contacts).ok());
 }
 
 TEST(Checkpoint, RestoreRefusesAnotherScene) {

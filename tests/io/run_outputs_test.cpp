@@ -1,11 +1,14 @@
 // RunOutputs, the output folder of `oba run` and of the Python module: the
-// files it starts, streams and names, and the stale contacts.csv it removes.
+// files it starts, streams and names, the stale contacts.csv it removes and
+// the contact rows a resume keeps.
 #include "oba/io/run_outputs.h"
 
 #include <gtest/gtest.h>
 
 #include <array>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "oba/io/stats_reader.h"
 #include "oba/io/trajectory_reader.h"
@@ -61,6 +64,46 @@ TEST(RunOutputs, WithoutContactsRemovesAStaleFile) {
   ASSERT_TRUE(out.ok()) << out.error();
   EXPECT_FALSE(fs::exists(dir / "contacts.csv"));
   EXPECT_EQ(out.value().file_names(), (std::vector<std::string>{"animation.glb", "trajectory.csv", "stats.csv"}));
+}
+
+// A resume keeps the contact rows up to the checkpoint's frame (the later
+// ones are recomputed) and appends to them; it needs the file it continues.
+TEST(RunOutputs, ResumeKeepsTheContactRowsUpToTheCheckpoint) {
+  const fs::path dir = test::fresh_dir("run_outputs_resume");
+  World world = test::make_test_world();
+  const World start = world;
+  collision::Contact c;
+  c.body_a = 1, c.body_b = 2;
+  Checkpoint checkpoint;
+  {
+    auto out = RunOutputs::create(dir, world, kColumns, true);
+    ASSERT_TRUE(out.ok()) << out.error();
+    for (int f = 1; f <= 3; ++f) {
+      test::move_to_frame(world, start, f);
+      const std::array<double, 2> row = {static_cast<double>(f), world.time};
+      ASSERT_TRUE(out.value().add_frame(world, row, std::span(&c, 1)).ok());
+      if (f == 2) checkpoint = capture_checkpoint(world);
+    }
+  }
+  checkpoint.contacts = true;
+  World resumed = start;
+  auto out = RunOutputs::resume(dir, checkpoint, resumed, kColumns);
+  ASSERT_TRUE(out.ok()) << out.error();
+  EXPECT_EQ(out.value().file_names().back(), "contacts.csv");
+  const std::array<double, 2> row = {3.0, world.time};
+  ASSERT_TRUE(out.value().add_frame(world, row, {}).ok());  // frame 3 again, now without contacts
+  std::ifstream contacts(dir / "contacts.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(contacts, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_TRUE(lines[1].starts_with("1,") && lines[2].starts_with("2,")) << lines[1] << "\n" << lines[2];
+  EXPECT_FALSE(fs::exists(dir / "contacts.csv.resume"));
+
+  fs::remove(dir / "contacts.csv");
+  World again = start;
+  auto missing = RunOutputs::resume(dir, checkpoint, again, kColumns);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().find("contacts.csv: cannot open"), std::string::npos) << missing.error();
 }
 
 TEST(RunOutputs, AnUnwritableFolderIsAnErrorNamingIt) {

@@ -115,6 +115,7 @@ std::string format_checkpoint(const Checkpoint& c) {
   out += kMagic;
   out += "\nframes_total " + std::to_string(c.frames_total);
   out += "\ncheckpoint_every " + std::to_string(c.checkpoint_every);
+  out += c.contacts ? "\ncontacts 1" : "\ncontacts 0";
   out += "\nframe " + std::to_string(c.frame);
   out += "\ntime";
   put(out, c.time);
@@ -148,6 +149,10 @@ Result<Checkpoint> parse_checkpoint(std::string_view text) {
   if (!lines.next(line) || !keyed_int(line, "frames_total", c.frames_total)) return lines.error("expected 'frames_total N'");
   if (!lines.next(line) || !keyed_int(line, "checkpoint_every", c.checkpoint_every))
     return lines.error("expected 'checkpoint_every N'");
+  int contacts = 0;
+  if (!lines.next(line) || !keyed_int(line, "contacts", contacts) || contacts > 1)
+    return lines.error("expected 'contacts 0' or 'contacts 1'");
+  c.contacts = contacts == 1;
   if (!lines.next(line) || !keyed_int(line, "frame", c.frame)) return lines.error("expected 'frame N'");
   if (!lines.next(line) || line.substr(0, 5) != "time ") return lines.error("expected 'time T'");
   {

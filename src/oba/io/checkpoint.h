@@ -15,6 +15,7 @@
 //   oba-checkpoint 1
 //   frames_total 600
 //   checkpoint_every 100
+//   contacts 1
 //   frame 200
 //   time 0x1.aaaaaaaaaaaabp+2
 //   bodies 15
@@ -52,6 +53,8 @@ struct Checkpoint {
   std::string scene;
   int frames_total = 0;
   int checkpoint_every = 0;
+  // Whether the run writes contacts.csv: a resume continues as it did.
+  bool contacts = false;
   // The world after `frame` frames.
   int frame = 0;
   double time = 0.0;

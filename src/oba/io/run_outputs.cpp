@@ -1,5 +1,6 @@
 #include "oba/io/run_outputs.h"
 
+#include <charconv>
 #include <system_error>
 
 #include "oba/io/csv.h"
@@ -15,6 +16,7 @@ constexpr const char* kGlbFile = "animation.glb";
 constexpr const char* kTrajectoryFile = "trajectory.csv";
 constexpr const char* kStatsFile = "stats.csv";
 constexpr const char* kContactsFile = "contacts.csv";
+constexpr std::string_view kContactsHeader = "frame,body_a,body_b,px,py,pz,nx,ny,nz\n";
 
 // contacts.csv (docs/outputs.md): frame,body_a,body_b,px,py,pz,nx,ny,nz in
 // scene axes, bodies by name.
@@ -33,6 +35,26 @@ void append_contact_rows(std::string& text, const World& world, std::span<const 
     }
     text += '\n';
   }
+}
+
+// An earlier run's contacts.csv, its header and the rows of frames up to
+// `last`: the rows are in frame order, so the first of a later frame (or an
+// unfinished line, as a kill leaves it) ends them.
+Result<std::string> contact_rows_up_to(const fs::path& path, int last) {
+  Result<std::string> read = csv::read_file(path);
+  if (!read.ok()) return Error{read.error()};
+  std::string text = std::move(read).value();
+  if (!text.starts_with(kContactsHeader)) return Error{"the first line is not the header of contacts.csv"};
+  size_t pos = kContactsHeader.size();
+  for (size_t end; pos < text.size() && (end = text.find('\n', pos)) != std::string::npos; pos = end + 1) {
+    int frame = 0;
+    const auto [stop, ec] = std::from_chars(text.data() + pos, text.data() + end, frame);
+    if (ec != std::errc{} || stop == text.data() + end || *stop != ',')
+      return Error{"a row without its frame number: " + text.substr(pos, end - pos)};
+    if (frame > last) break;
+  }
+  text.resize(pos);
+  return text;
 }
 
 Result<bool> make_dir(const fs::path& dir) {
@@ -72,12 +94,15 @@ Result<RunOutputs> RunOutputs::create(const fs::path& dir, const World& world,
   if (!stats.ok()) return Error{"statistics: " + stats.error()};
   RunOutputs out(dir, std::move(recorder), std::move(trajectory).value(), std::move(stats).value());
   if (auto r = out.trajectory_.write_frame(world); !r.ok()) return Error{"trajectory: " + r.error()};
-  if (auto r = out.start_contacts(contacts); !r.ok()) return Error{r.error()};
+  if (auto r = out.start_contacts(contacts ? std::optional(std::string(kContactsHeader)) : std::nullopt,
+                                   dir / kContactsFile);
+      !r.ok())
+    return Error{r.error()};
   return out;
 }
 
 Result<RunOutputs> RunOutputs::resume(const fs::path& dir, const Checkpoint& checkpoint, World& world,
-                                      std::span<const std::string_view> stats_columns, bool contacts) {
+                                      std::span<const std::string_view> stats_columns) {
   Result<Trajectory> old_trajectory = read_trajectory(dir / kTrajectoryFile);
   if (!old_trajectory.ok()) return Error{"trajectory.csv: " + old_trajectory.error()};
   Result<StatsTable> old_stats = read_stats(dir / kStatsFile);
@@ -104,28 +129,34 @@ Result<RunOutputs> RunOutputs::resume(const fs::path& dir, const Checkpoint& che
     if (auto r = out.stats_.write_row(s.rows[f - 1]); !r.ok()) return Error{"statistics: " + r.error()};
     out.recorder_.add_frame(world);
   }
+  std::optional<std::string> contact_rows;
+  if (checkpoint.contacts) {
+    Result<std::string> rows = contact_rows_up_to(dir / kContactsFile, checkpoint.frame);
+    if (!rows.ok()) return Error{"contacts.csv: " + rows.error()};
+    contact_rows = std::move(rows).value();
+  }
+  const fs::path contacts_tmp = dir / "contacts.csv.resume";
+  if (auto r = out.start_contacts(contact_rows, contacts_tmp); !r.ok()) return Error{r.error()};
   std::error_code ec;
   fs::rename(trajectory_tmp, dir / kTrajectoryFile, ec);
   if (!ec) fs::rename(stats_tmp, dir / kStatsFile, ec);
+  if (!ec && checkpoint.contacts) fs::rename(contacts_tmp, dir / kContactsFile, ec);
   if (ec) return Error{ec.message()};
-  if (auto r = out.start_contacts(contacts); !r.ok()) return Error{r.error()};
   return out;
 }
 
-Result<bool> RunOutputs::start_contacts(bool contacts) {
-  const fs::path path = dir_ / kContactsFile;
-  if (!contacts) {
+Result<bool> RunOutputs::start_contacts(const std::optional<std::string>& text, const fs::path& path) {
+  if (!text) {
+    const fs::path stale = dir_ / kContactsFile;
     std::error_code ec;
-    fs::remove(path, ec);
-    if (ec) return Error{"contacts: " + path.string() + ": " + ec.message()};
+    fs::remove(stale, ec);
+    if (ec) return Error{"contacts: " + stale.string() + ": " + ec.message()};
     return true;
   }
   auto f = StreamFile::create(path);
   if (!f.ok()) return Error{"contacts: " + f.error()};
   contacts_.emplace(std::move(f).value());
-  if (auto r = contacts_->append("frame,body_a,body_b,px,py,pz,nx,ny,nz\n"); !r.ok()) {
-    return Error{"contacts: " + r.error()};
-  }
+  if (auto r = contacts_->append(*text); !r.ok()) return Error{"contacts: " + r.error()};
   return true;
 }
 

@@ -44,9 +44,11 @@ class RunOutputs {
   // checkpointed scene freshly loaded; it is left at the checkpoint's frame
   // (positions and momenta; the accelerations are restore_checkpoint's job).
   // The new files are written beside the old ones and renamed over them, so
-  // a failure here loses nothing. contacts.csv starts anew at the checkpoint.
+  // a failure here loses nothing. contacts.csv is written when the original
+  // run wrote it (the checkpoint's `contacts`): its rows up to the
+  // checkpoint's frame are kept likewise, and the resumed run appends to them.
   static Result<RunOutputs> resume(const std::filesystem::path& dir, const Checkpoint& checkpoint, World& world,
-                                   std::span<const std::string_view> stats_columns, bool contacts);
+                                   std::span<const std::string_view> stats_columns);
 
   // Appends one finished frame: `world` after it, its statistics (one value
   // per column) and its contact points.
@@ -68,8 +70,10 @@ class RunOutputs {
         trajectory_(std::move(trajectory)),
         stats_(std::move(stats)) {}
 
-  // Creates contacts.csv with its header, or removes a stale one.
-  Result<bool> start_contacts(bool contacts);
+  // Creates `path` (contacts.csv, or the file renamed over it) holding
+  // `text` (the header and any rows kept) and streams the contacts into it;
+  // without `text`, removes a stale contacts.csv instead.
+  Result<bool> start_contacts(const std::optional<std::string>& text, const std::filesystem::path& path);
 
   std::filesystem::path dir_;
   GltfRecorder recorder_;
