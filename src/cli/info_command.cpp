@@ -21,15 +21,6 @@ struct InfoOptions {
   bool json = false;
 };
 
-const char* kind_name(BodyKind k) {
-  switch (k) {
-    case BodyKind::kDynamic: return "dynamic";
-    case BodyKind::kStatic: return "static";
-    case BodyKind::kAnimated: return "animated";
-  }
-  return "?";
-}
-
 // A body's mass properties from its shape and material, static and animated
 // bodies included (the simulation gives those infinite mass).
 MassProperties mass_of(const World& w, const Body& b) {
@@ -80,7 +71,7 @@ nlohmann::ordered_json info_json(const World& w, const std::vector<SceneWarning>
     nlohmann::ordered_json inertia = nlohmann::ordered_json::array();
     for (int r = 0; r < 3; ++r) inertia.push_back({m.inertia(r, 0), m.inertia(r, 1), m.inertia(r, 2)});
     out["bodies"].push_back({{"name", b.name},
-                             {"kind", kind_name(b.kind)},
+                             {"kind", to_string(b.kind)},
                              {"material", w.material_of(b).name},
                              {"parts", shape.parts().size()},
                              {"mass", m.mass},
@@ -119,7 +110,7 @@ void print_table(const World& w, const std::string& path) {
     const MassProperties m = mass_of(w, b);
     const Mat3& I = m.inertia;
     std::printf("  %-18s %-8s %5zu %12.6g %10.6g  (%8.4g, %8.4g, %8.4g)  diag (%.6g, %.6g, %.6g) off (%.3g, %.3g, %.3g)\n",
-                b.name.c_str(), kind_name(b.kind), shape.parts().size(), m.mass, shape.diameter(), b.x.x(),
+                b.name.c_str(), to_string(b.kind), shape.parts().size(), m.mass, shape.diameter(), b.x.x(),
                 b.x.y(), b.x.z(), I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
   }
 }

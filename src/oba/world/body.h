@@ -20,6 +20,20 @@ enum class BodyKind {
   kAnimated,  // follows a keyframed path; infinite mass for everything it touches
 };
 
+// "dynamic", "static" or "animated": the kind's name in the scene format
+// (docs/scene-format.md), which `oba info` and Python report.
+constexpr const char* to_string(BodyKind kind) {
+  switch (kind) {
+    case BodyKind::kDynamic:
+      return "dynamic";
+    case BodyKind::kStatic:
+      return "static";
+    case BodyKind::kAnimated:
+      return "animated";
+  }
+  return "?";
+}
+
 struct Body {
   std::string name;
   BodyKind kind = BodyKind::kDynamic;
