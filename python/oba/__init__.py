@@ -9,9 +9,21 @@ Dask cluster. docs/python.md has the guide and the reference.
 
 import os
 
-from ._oba import STATS_COLUMNS, OutputError, Scene, SceneError, Simulation, State
+from ._oba import STATS_COLUMNS, OutputError, Scene, SceneError, SceneWarning, Simulation, State
 
-__all__ = ["STATS_COLUMNS", "OutputError", "Scene", "SceneError", "Simulation", "State", "as_scene", "run", "batch", "RunResult"]
+__all__ = [
+    "STATS_COLUMNS",
+    "OutputError",
+    "Scene",
+    "SceneError",
+    "SceneWarning",
+    "Simulation",
+    "State",
+    "as_scene",
+    "run",
+    "batch",
+    "RunResult",
+]
 
 
 def as_scene(scene, base_dir="."):

@@ -99,8 +99,11 @@ def _label(scene) -> str:
 
 
 def _tasks(scenes, seeds, frames, out, contacts):
+    # Paths are made absolute here: a worker may run in another folder.
     def task(index, label, seed, scene, error):
-        folder = None if out is None else os.path.join(os.fspath(out), f"run{index:04d}")
+        folder = None if out is None else os.path.join(os.path.abspath(out), f"run{index:04d}")
+        if isinstance(scene, (str, os.PathLike)):
+            scene = os.path.abspath(scene)
         return _Task(index, label, seed, scene, error, frames, folder, contacts)
 
     if callable(scenes):
@@ -134,7 +137,8 @@ def batch(scenes, seeds=None, *, frames=None, out=None, contacts=False, client=N
               of a seed that returns one, with ``seeds``.
     frames:   frames per run (default: each scene's own).
     out:      a folder; run i writes the outputs of ``oba run`` into
-              ``out/run<i:04d>/`` (default: no files, statistics only).
+              ``out/run<i:04d>/`` (default: no files, statistics only),
+              made absolute here, as scene paths are, for the workers.
     contacts: also contacts.csv, as ``oba run --contacts``.
     client:   a ``dask.distributed.Client``: the runs go to its cluster.
     workers:  without a client, how many local processes (default: one per

@@ -7,7 +7,6 @@
 #include <optional>
 
 #include "bindings.h"
-#include "oba/io/csv.h"
 #include "oba/scene/diagnostics.h"
 #include "oba/scene/scene_loader.h"
 
@@ -48,24 +47,51 @@ std::string dict_to_json(const py::dict& scene, const std::string& name) {
   return py::module_::import("json").attr("dumps")(scene, py::arg("default") = plain).cast<std::string>();
 }
 
+// oba.SceneWarning, a UserWarning; made by bind_scene and kept to the end,
+// as the module is.
+PyObject* scene_warning_category = nullptr;
+
+// Issues the scene's warnings as Python warnings (oba.SceneWarning), named
+// as the command names them: "stack.json:/shapes/1/file: ...".
+void warn(const Scene& s) {
+  for (const SceneWarning& w : s.warnings) {
+    const std::string message = s.display_name + ":" + w.pointer + ": " + w.message;
+    if (PyErr_WarnEx(scene_warning_category, message.c_str(), 1) != 0) throw py::error_already_set();
+  }
+}
+
 }  // namespace
 
-Scene Scene::from_text(std::string text, std::filesystem::path base_dir, std::string display_name) {
-  Result<World> world = load_scene_text(text, base_dir, display_name);
-  if (!world.ok()) throw SceneError(world.error());
-  return Scene{std::move(world).value(), std::move(text), std::move(base_dir), std::move(display_name)};
+Scene Scene::from_text(std::string text, const std::filesystem::path& base_dir, std::string display_name) {
+  Result<LoadedScene> loaded = read_scene_text(text, base_dir, display_name);
+  if (!loaded.ok()) throw SceneError(loaded.error());
+  LoadedScene& l = loaded.value();
+  return Scene{std::move(l.world), std::move(text), std::filesystem::absolute(base_dir), std::move(display_name),
+               std::move(l.warnings)};
 }
 
 Scene Scene::from_file(const std::filesystem::path& path) {
-  // The loader's own file reading, for its messages (no such file, ...).
-  Result<World> world = load_scene_file(path);
-  if (!world.ok()) throw SceneError(world.error());
-  Result<std::string> text = csv::read_file(path);
-  if (!text.ok()) throw SceneError(path.string() + ": " + text.error());
-  return Scene{std::move(world).value(), std::move(text).value(), path.parent_path(), path.string()};
+  // The loader's own reading of the file (its size limit and messages: no
+  // such file, ...), which gives the text too: the file is read once.
+  SceneCheck check = check_scene_file(path);
+  if (!check.world) throw SceneError(check.message);
+  return Scene{std::move(*check.world), std::move(check.text), std::filesystem::absolute(path).parent_path(),
+               path.string(), std::move(check.warnings)};
+}
+
+std::vector<std::string> body_names(const World& world) {
+  std::vector<std::string> names;
+  names.reserve(world.bodies.size());
+  for (const Body& b : world.bodies) names.push_back(b.name);
+  return names;
 }
 
 void bind_scene(py::module_& m) {
+  scene_warning_category = PyErr_NewExceptionWithDoc(
+      "oba.SceneWarning", "A warning of the scene loader about a scene that loads (Scene.warnings).", PyExc_UserWarning,
+      nullptr);
+  if (scene_warning_category == nullptr) throw py::error_already_set();
+  m.attr("SceneWarning") = py::handle(scene_warning_category);
   py::class_<Scene>(m, "Scene", R"doc(
 A scene loaded by oba's scene loader (docs/scene-format.md).
 
@@ -74,14 +100,24 @@ Build one with ``Scene.load(path)``, ``Scene.from_dict(d)`` or
 ``oba.SceneError`` with every problem, one per line, each with its JSON
 pointer (``scene:/bodies/3/velocity/2: must be finite``). A scene is
 immutable: each ``Simulation`` starts from its own copy. Scenes pickle (as
-their JSON text), so they can be sent to batch workers.
+their JSON text and the absolute folder of their meshes), so they can be
+sent to batch workers in other working folders. The loader's warnings are
+kept in ``warnings`` and issued as ``oba.SceneWarning`` on loading.
 )doc")
-      .def_static("load", &Scene::from_file, py::arg("path"),
-                  "Loads a scene file; relative mesh paths are resolved against its folder.")
+      .def_static(
+          "load",
+          [](const std::filesystem::path& path) {
+            Scene s = Scene::from_file(path);
+            warn(s);
+            return s;
+          },
+          py::arg("path"), "Loads a scene file; relative mesh paths are resolved against its folder.")
       .def_static(
           "from_json",
           [](std::string text, const std::filesystem::path& base_dir, std::string name) {
-            return Scene::from_text(std::move(text), base_dir, std::move(name));
+            Scene s = Scene::from_text(std::move(text), base_dir, std::move(name));
+            warn(s);
+            return s;
           },
           py::arg("text"), py::arg("base_dir") = std::filesystem::path("."), py::arg("name") = "scene",
           "Loads a scene from its JSON text; messages call it `name`, meshes are found in `base_dir`.")
@@ -89,7 +125,9 @@ their JSON text), so they can be sent to batch workers.
           "from_dict",
           [](const py::dict& scene, const std::filesystem::path& base_dir, std::string name) {
             std::string text = dict_to_json(scene, name);
-            return Scene::from_text(std::move(text), base_dir, std::move(name));
+            Scene s = Scene::from_text(std::move(text), base_dir, std::move(name));
+            warn(s);
+            return s;
           },
           py::arg("scene"), py::arg("base_dir") = std::filesystem::path("."), py::arg("name") = "scene",
           "Loads a scene from a dict in the JSON scene format (as json.load would give it; NumPy arrays "
@@ -104,13 +142,17 @@ their JSON text), so they can be sent to batch workers.
       .def_property_readonly(
           "frame_time", [](const Scene& s) { return s.world.settings.frame_time; }, "Seconds per frame.")
       .def_property_readonly(
-          "body_names",
-          [](const Scene& s) {
-            std::vector<std::string> names;
-            for (const Body& b : s.world.bodies) names.push_back(b.name);
-            return names;
-          },
+          "body_names", [](const Scene& s) { return body_names(s.world); },
           "The bodies' names, in the order of every state array.")
+      .def_property_readonly(
+          "warnings",
+          [](const Scene& s) {
+            py::list list;
+            for (const SceneWarning& w : s.warnings) list.append(py::make_tuple(w.pointer, w.message));
+            return list;
+          },
+          "The loader's warnings about the scene, as (JSON pointer, message) pairs; each was also issued "
+          "as an oba.SceneWarning when the scene was loaded.")
       .def_property_readonly(
           "json", [](const Scene& s) { return s.text; }, "The scene's JSON text.")
       .def("__repr__",

@@ -44,17 +44,9 @@ py::dict stats_dict(const StatsRow& row) {
   return d;
 }
 
-const char* kind_name(BodyKind k) {
-  switch (k) {
-    case BodyKind::kDynamic:
-      return "dynamic";
-    case BodyKind::kStatic:
-      return "static";
-    case BodyKind::kAnimated:
-      return "animated";
-  }
-  return "?";
-}
+// The frame column of a statistics row.
+int frame_of(const StatsRow& row) { return static_cast<int>(row[0]); }
+static_assert(FrameStats::kColumns[0] == "frame");
 
 class PySimulation {
  public:
@@ -96,8 +88,9 @@ class PySimulation {
     return last_stats();
   }
 
+  // The statistics of the frame the simulation is at, when it stepped to it.
   py::object last_stats() const {
-    if (history_.empty()) return py::none();
+    if (history_.empty() || frame_of(history_.back()) != world_.frame) return py::none();
     return stats_dict(history_.back());
   }
 
@@ -185,10 +178,13 @@ class PySimulation {
       throw py::value_error("state: it has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
                             std::to_string(world_.bodies.size()));
     }
-    if (outputs_ && c.frame < world_.frame) {
+    // The files hold every frame once, in order: another frame would repeat
+    // or skip some.
+    if (outputs_ && c.frame != world_.frame) {
       throw py::value_error("state: the simulation records into " + outputs_->dir().string() +
-                            ", which cannot go back from frame " + std::to_string(world_.frame) + " to frame " +
-                            std::to_string(c.frame));
+                            ", which cannot go from frame " + std::to_string(world_.frame) + " to frame " +
+                            std::to_string(c.frame) + "; only a state of frame " + std::to_string(world_.frame) +
+                            " can be set");
     }
     const Checkpoint before = capture_checkpoint(world_);
     (void)restore_checkpoint(c, world_);
@@ -196,6 +192,8 @@ class PySimulation {
     restart();
     // The constructor recomputed the accelerations; the state's own go on.
     (void)restore_checkpoint(c, world_);
+    // The frames after the state's are no longer this run's.
+    while (!history_.empty() && frame_of(history_.back()) > c.frame) history_.pop_back();
   }
 
   void reset() { set_state(initial_); }
@@ -206,14 +204,10 @@ class PySimulation {
     }
     throw py::key_error("no body named '" + name + "'");
   }
-  std::vector<std::string> body_names() const {
-    std::vector<std::string> names;
-    for (const Body& b : world_.bodies) names.push_back(b.name);
-    return names;
-  }
+  std::vector<std::string> body_names() const { return python::body_names(world_); }
   std::vector<std::string> body_kinds() const {
     std::vector<std::string> kinds;
-    for (const Body& b : world_.bodies) kinds.emplace_back(kind_name(b.kind));
+    for (const Body& b : world_.bodies) kinds.emplace_back(to_string(b.kind));
     return kinds;
   }
   py::array_t<double> masses() const {
@@ -239,10 +233,12 @@ class PySimulation {
     return d;
   }
   void write_glb() const {
+    check_idle();  // the frame under way adds to the animation
     if (!outputs_) throw py::value_error("write_glb: the simulation has no output folder (Simulation(scene, out=...))");
     if (auto r = outputs_->write_glb(); !r.ok()) throw OutputError(r.error());
   }
   py::dict close() {
+    check_idle();  // the frame under way reads closed_ without the GIL
     if (outputs_ && !closed_) {
       write_glb();
       closed_ = true;
@@ -316,7 +312,7 @@ class PySimulation {
                                 "') is not a unit quaternion");
       }
       if (!b.is_dynamic() && differs(b, d + i * cols)) {
-        throw py::value_error(what + ": body '" + b.name + "' is " + kind_name(b.kind) +
+        throw py::value_error(what + ": body '" + b.name + "' is " + to_string(b.kind) +
                               "; only dynamic bodies can be set");
       }
     }
@@ -365,9 +361,11 @@ the frame under way: the state and the outputs are those of a whole frame
 and the simulation steps on.
 )doc")
       .def_property_readonly("stats", &PySimulation::stats,
-                             "The last frame's statistics as a dict (the columns of stats.csv), or None.")
+                             "The statistics of the current frame as a dict (the columns of stats.csv), or None "
+                             "when it was not stepped to (a new simulation, or after reset() or a state set).")
       .def_property_readonly("stats_history", &PySimulation::stats_history,
-                             "Every frame stepped so far: a dict of column name to a float64 array.")
+                             "Every frame stepped so far up to the current one: a dict of column name to a "
+                             "float64 array; reset() and setting state drop the rows of the frames after the new one.")
       .def_property_readonly("contacts", &PySimulation::contacts, R"doc(
 The contact points of the last frame at its final positions: a dict of
 ``points`` (k, 3), ``normals`` (k, 3, unit, from the first body to the
@@ -381,8 +379,12 @@ second) and ``bodies`` (k, 2, body indices).
       .def_property("angular_velocities", &PySimulation::angular_velocities, &PySimulation::set_angular_velocities,
                     "(n, 3) angular velocities in world axes, rad/s (written as angular momenta l = I ω).")
       .def_property("state", &PySimulation::state, &PySimulation::set_state,
-                    "The full state (oba.State); setting it goes on as `oba run --resume` from it.")
-      .def("reset", &PySimulation::reset, "Goes back to the scene's start: the same frames follow, bit for bit.")
+                    "The full state (oba.State); setting it goes on as `oba run --resume` from it. With an output "
+                    "folder, only a state of the current frame can be set (ValueError otherwise): the files "
+                    "hold every frame once, in order.")
+      .def("reset", &PySimulation::reset,
+           "Goes back to the scene's start: the same frames follow, bit for bit (and stats_history starts again). "
+           "With an output folder, only at frame 0.")
       .def_property_readonly("body_names", &PySimulation::body_names)
       .def_property_readonly("body_kinds", &PySimulation::body_kinds,
                              "'dynamic', 'static' or 'animated' for each body.")

@@ -163,3 +163,67 @@ def test_keyboard_interrupt_leaves_a_state_that_steps_on(tmp_path):
     sim.step(2)
     assert sim.frame == stopped + 2
     assert np.isfinite(sim.positions).all()
+
+
+def test_write_glb_and_close_are_refused_while_stepping(tmp_path):
+    sim = oba.Simulation(stack(), out=tmp_path)
+    seen = {}
+    stepping, done = threading.Event(), threading.Event()
+
+    def other_thread():
+        stepping.wait()
+        while not done.is_set():
+            try:
+                sim.write_glb()  # succeeds until step() has started
+            except ValueError as e:
+                seen["write_glb"] = str(e)
+                try:
+                    sim.close()
+                except ValueError as e2:
+                    seen["close"] = str(e2)
+                return
+
+    t = threading.Thread(target=other_thread)
+    t.start()
+    stepping.set()
+    sim.step(40)
+    done.set()
+    t.join()
+    refusal = "the simulation is stepping in another thread"
+    assert seen == {"write_glb": refusal, "close": refusal}
+    sim.step()  # not closed: it steps on
+    assert sim.frame == 41
+    sim.close()
+
+
+def test_with_outputs_only_a_state_of_the_current_frame_is_set(tmp_path):
+    sim = oba.Simulation(stack(), out=tmp_path)
+    sim.step(5)
+    later = oba.Simulation(stack())
+    later.step(8)
+    with pytest.raises(ValueError, match=r"cannot go from frame 5 to frame 8; only a state of frame 5 can be set"):
+        sim.state = later.state
+    with pytest.raises(ValueError, match="from frame 5 to frame 0"):
+        sim.reset()
+    sim.state = sim.state  # the same frame goes on
+    sim.step(1)
+    sim.close()
+    assert len((tmp_path / "stats.csv").read_text().splitlines()) == 1 + 6
+
+
+def test_stats_follow_reset_and_state():
+    sim = oba.Simulation(stack())
+    sim.step(10)
+    mid = sim.state
+    tenth = sim.stats
+    sim.step(5)
+    sim.state = mid
+    assert list(sim.stats_history["frame"]) == list(range(1, 11))
+    assert sim.stats == tenth
+    later = oba.Simulation(stack())
+    later.step(20)
+    sim.state = later.state  # a frame this simulation never stepped to
+    assert list(sim.stats_history["frame"]) == list(range(1, 11)) and sim.stats is None
+    sim.reset()
+    assert len(sim.stats_history["frame"]) == 0 and sim.stats is None
+    assert sim.step()["frame"] == 1 and list(sim.stats_history["frame"]) == [1]

@@ -64,6 +64,8 @@ def section():
             f"- `oba.SceneError` ({oba.SceneError.__base__.__name__}): a scene the loader refused; "
             "its message lists every problem, one per line, each with its JSON pointer.",
             f"- `oba.OutputError` ({oba.OutputError.__base__.__name__}): an output file that could not be written.",
+            f"- `oba.SceneWarning` ({oba.SceneWarning.__base__.__name__}): a warning of the loader about a scene "
+            "that loads, issued with warnings.warn when it is loaded (Scene.warnings keeps them).",
             "- `oba.STATS_COLUMNS`: the names of the statistics (the columns of stats.csv), in order.", "", END]
     return "\n".join(out)
 

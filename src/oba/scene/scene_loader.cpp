@@ -526,11 +526,12 @@ SceneCheck check_scene_file(const std::filesystem::path& path) {
   } else if (std::ifstream in(path, std::ios::binary); !in) {
     d.error_in_file("cannot be opened");
   } else {
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    check.text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     if (in.bad()) {
       d.error_in_file("read error");
+      check.text.clear();
     } else {
-      check.world = read_scene(text, path.parent_path(), d, name);
+      check.world = read_scene(check.text, path.parent_path(), d, name);
     }
   }
   check.errors = d.problems();

@@ -46,6 +46,7 @@ struct SceneCheck {
   std::vector<scene::Problem> errors;
   std::vector<SceneWarning> warnings;
   std::string message;  // the errors as load_scene_file gives them
+  std::string text;     // the file's text, when it could be read
 };
 SceneCheck check_scene_file(const std::filesystem::path& path);
 
