@@ -14,9 +14,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -116,16 +117,36 @@ bool mentions(const std::string& text, const std::string& option) {
   return false;
 }
 
+// The long options a --help lists, each at the start of a line of its own:
+// "  --name ..." or "  -x,--name ...". (Read by hand: std::regex trips
+// GCC 12's -Wmaybe-uninitialized in the sanitizer build.)
+std::vector<std::string> listed_options(const std::string& help) {
+  const auto lower = [](char c) { return std::islower(static_cast<unsigned char>(c)) != 0; };
+  std::vector<std::string> names;
+  std::istringstream lines(help);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  ", 0) != 0) continue;
+    std::size_t at = 2;
+    // A short form first: "-x,".
+    if (line.size() > at + 2 && line[at] == '-' && std::isalnum(static_cast<unsigned char>(line[at + 1])) != 0 &&
+        line[at + 2] == ',')
+      at += 3;
+    if (line.compare(at, 2, "--") != 0 || at + 2 >= line.size() || !lower(line[at + 2])) continue;
+    std::size_t end = at + 2;
+    while (end < line.size() && (lower(line[end]) || line[end] == '-')) ++end;
+    names.push_back(line.substr(at, end - at));
+  }
+  return names;
+}
+
 // The options of every command's --help, in docs/cli.md; the defaults
 // asked for in --help.
 TEST(CommandLine, EveryOptionOfTheHelpIsInTheDocs) {
   const std::string docs = slurp(std::string(OBA_SOURCE_DIR) + "/docs/cli.md");
-  const std::regex option(R"(\n  (?:-\w,)?(--[a-z][a-z-]*))");
   int seen = 0;
   for (const char* command : {"run", "info", "validate", "contacts", "qp solve", "view", "render", "bench"}) {
     const std::string help = oba(std::string(command) + " --help").out;
-    for (std::sregex_iterator it(help.begin(), help.end(), option), end; it != end; ++it) {
-      const std::string name = (*it)[1];
+    for (const std::string& name : listed_options(help)) {
       if (name == "--help") continue;
       ++seen;
       EXPECT_TRUE(mentions(docs, name)) << "oba " << command << " " << name << " is not in docs/cli.md";
