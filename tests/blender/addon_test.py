@@ -286,6 +286,15 @@ def scenario_paddle(addon):
             check(error < 1e-5, f"{name} in the .glb is {error} m from the trajectory at frame {frame}")
 
 
+def linked_object(name, mesh, bm):
+    """An object of the scene's collection with `bm`'s geometry, written into `mesh` (`bm` is freed)."""
+    bm.to_mesh(mesh)
+    bm.free()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.collection.objects.link(obj)
+    return obj
+
+
 def l_block(name):
     import bmesh
     mesh = bpy.data.meshes.new(name)
@@ -299,11 +308,7 @@ def l_block(name):
         j = (i + 1) % 6
         bm.faces.new((bottom[i], bottom[j], top[j], top[i]))
     bmesh.ops.recalc_face_normals(bm, faces=bm.faces)
-    bm.to_mesh(mesh)
-    bm.free()
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.collection.objects.link(obj)
-    return obj
+    return linked_object(name, mesh, bm)
 
 
 def two_cubes(name):
@@ -314,11 +319,7 @@ def two_cubes(name):
     for x in (-0.3, 0.3):
         bmesh.ops.create_cube(bm, size=0.3, matrix=Matrix.Translation((x, 0, 0)))
     bmesh.ops.reverse_faces(bm, faces=bm.faces)  # inward normals: still convex
-    bm.to_mesh(mesh)
-    bm.free()
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.collection.objects.link(obj)
-    return obj
+    return linked_object(name, mesh, bm)
 
 
 def scenario_report(addon):

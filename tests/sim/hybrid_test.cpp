@@ -99,6 +99,19 @@ TEST(Hybrid, TheRetroactiveBouncesMomentumQpCountsInTheFrameStatistics) {
   EXPECT_EQ(stats.qps, static_cast<int>(log.records.size()));
 }
 
+// The hybrid with c_max = 1 and v_min = 0.5 m/s, a static wall 1 cm thick
+// at x = 0 and a 10 cm cube centred at x (its face at x + 0.05) moving
+// towards the wall at `speed`; returns the cube's index.
+int add_wall_and_cube(World& w, double x, double speed) {
+  w.settings.solver.hybrid_max_collisions = 1;
+  w.settings.solver.hybrid_min_velocity = 0.5;
+  test::add_static_box(w, Vec3(0.005, 1.0, 1.0), Vec3::Zero());
+  const int cube = test::add_box(w, Vec3::Constant(0.05), Vec3(x, 0, 0));
+  Body& b = w.bodies[static_cast<size_t>(cube)];
+  b.p = b.mass * Vec3(speed, 0, 0);
+  return cube;
+}
+
 // A cube fired along x at a static wall 1 cm thick, its centre 15 cm from
 // the wall's near face, with the Hybrid scene's settings (c_max = 1,
 // v_min = 0.5 m/s): whatever the speed, retroactive detection bounces it off
@@ -106,12 +119,7 @@ TEST(Hybrid, TheRetroactiveBouncesMomentumQpCountsInTheFrameStatistics) {
 TEST(Hybrid, AFastCubeBouncesOffAThinWallAtEverySpeed) {
   for (const double speed : {3.0, 10.0, 30.0}) {
     World w = test::empty_world(Vec3::Zero());
-    w.settings.solver.hybrid_max_collisions = 1;
-    w.settings.solver.hybrid_min_velocity = 0.5;
-    test::add_static_box(w, Vec3(0.005, 1.0, 1.0), Vec3::Zero());
-    const int cube = test::add_box(w, Vec3::Constant(0.05), Vec3(-0.205, 0, 0));
-    Body& b = w.bodies[static_cast<size_t>(cube)];
-    b.p = b.mass * Vec3(speed, 0, 0);
+    const int cube = add_wall_and_cube(w, -0.205, speed);
     Simulation sim(w);
     int events = 0;
     for (int f = 0; f < 10; ++f) {
@@ -135,12 +143,7 @@ TEST(Hybrid, ATouchingPairThatApproachesFastIsStillRetroactiveDetections) {
   // into it at 5 m/s. A resting or sliding pair is left to OBA; this one
   // closes faster than v_min, so RD bounces it at once.
   World w = test::empty_world(Vec3::Zero());
-  w.settings.solver.hybrid_max_collisions = 1;
-  w.settings.solver.hybrid_min_velocity = 0.5;
-  test::add_static_box(w, Vec3(0.005, 1.0, 1.0), Vec3::Zero());
-  const int cube = test::add_box(w, Vec3::Constant(0.05), Vec3(-0.0551, 0, 0));
-  Body& b = w.bodies[static_cast<size_t>(cube)];
-  b.p = b.mass * Vec3(5.0, 0, 0);
+  const int cube = add_wall_and_cube(w, -0.0551, 5.0);
   Simulation sim(w);
   sim.step();
   const RetroactiveDetection& rd = sim.retroactive_detection();
