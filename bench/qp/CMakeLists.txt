@@ -10,3 +10,8 @@ target_include_directories(qp_position_update_bench PRIVATE ${PROJECT_SOURCE_DIR
 add_executable(qp_maros_meszaros_table maros_meszaros_table.cpp)
 target_link_libraries(qp_maros_meszaros_table PRIVATE oba_qp oba_options)
 target_compile_definitions(qp_maros_meszaros_table PRIVATE OBA_SHARED_DIR="${OBA_SHARED_DIR}")
+
+# stage_qp_bench: a plain program timing the interior-point method's two
+# linear systems on folders of dumped stage QPs (oba run --dump-qp).
+add_executable(qp_stage_qp_bench stage_qp_bench.cpp)
+target_link_libraries(qp_stage_qp_bench PRIVATE oba_qp oba_options)

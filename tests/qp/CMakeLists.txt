@@ -8,6 +8,7 @@ oba_add_test(qp_test
     warm_start_test.cpp
     stall_test.cpp
     kkt_system_test.cpp
+    normal_equations_test.cpp
     isolated_solver_test.cpp
     synthetic_position_update.cpp
   LIBS oba_qp)

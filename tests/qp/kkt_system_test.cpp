@@ -1,4 +1,4 @@
-// KktSystem::solve: iterative refinement reaches at least
+// KktSystem::solve, in both forms (LinearSystem): iterative refinement reaches at least
 // ‖K₀ sol − b‖∞ ≤ 1e-14 + 1e-13·‖b‖∞ (docs/qp.md), on an ill-conditioned
 // quasi-definite system of the kind late interior-point iterations produce,
 // and is deterministic.
@@ -15,7 +15,9 @@
 namespace oba::qp {
 namespace {
 
-TEST(KktSystem, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
+class KktSystemForms : public ::testing::TestWithParam<LinearSystem> {};
+
+TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
   constexpr int n = 8, m = 6;
   // P: curvature over nine orders of magnitude, two directions without any
   // (like the position QP's plane variables).
@@ -44,7 +46,7 @@ TEST(KktSystem, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
   e << 1e-14, 0.0, 1e8, 1e-9, 1e-3, 1e-16;
 
   KktSystem kkt;
-  kkt.setup(P, A);
+  kkt.setup(P, A, GetParam());
   ASSERT_TRUE(kkt.factorize(dx, e, 1e-10, 1e-10));
 
   // K₀, dense, for an independent residual.
@@ -80,6 +82,43 @@ TEST(KktSystem, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
     EXPECT_EQ(0, std::memcmp(y.data(), y2.data(), sizeof(double) * m));
   }
 }
+
+// The symbolic analysis is kept while the form and the patterns hold, and
+// redone when either changes.
+TEST_P(KktSystemForms, KeepsTheAnalysisWhileThePatternHolds) {
+  SparseMatrix P(3, 3), A(2, 3);
+  P.insert(0, 0) = 1.0;
+  P.insert(1, 1) = 2.0;
+  A.insert(0, 0) = 1.0;
+  A.insert(0, 2) = -1.0;
+  A.insert(1, 1) = 3.0;
+  A.insert(1, 2) = 1.0;
+  KktSystem kkt;
+  kkt.setup(P, A, GetParam());
+  A.coeffRef(1, 2) = 4.0;  // new values, same pattern
+  kkt.setup(P, A, GetParam());
+  EXPECT_EQ(kkt.analyses(), 1);
+  const Eigen::VectorXd dx = Eigen::VectorXd::Constant(3, 0.5), e = Eigen::VectorXd::Constant(2, 0.25);
+  ASSERT_TRUE(kkt.factorize(dx, e, 1e-10, 1e-10));
+  Eigen::VectorXd bx(3), by(2), x, y;
+  bx << 1.0, -2.0, 0.5;
+  by << 0.25, 1.0;
+  kkt.solve(bx, by, x, y);
+  // The solution of K₀ [x; y] = [bx; by] with the new value of A.
+  EXPECT_NEAR((Eigen::MatrixXd(P).selfadjointView<Eigen::Upper>() * x + dx.cwiseProduct(x) + A.transpose() * y - bx).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((A * x - e.cwiseProduct(y) - by).norm(), 0.0, 1e-14);
+
+  A.insert(0, 1) = 1.0;  // a new pattern
+  kkt.setup(P, A, GetParam());
+  EXPECT_EQ(kkt.analyses(), 2);
+  const LinearSystem other =
+      GetParam() == LinearSystem::QuasiDefinite ? LinearSystem::NormalEquations : LinearSystem::QuasiDefinite;
+  kkt.setup(P, A, other);
+  EXPECT_EQ(kkt.analyses(), 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothForms, KktSystemForms,
+                         ::testing::Values(LinearSystem::QuasiDefinite, LinearSystem::NormalEquations));
 
 }  // namespace
 }  // namespace oba::qp

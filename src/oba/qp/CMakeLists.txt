@@ -7,8 +7,10 @@ add_library(oba_qp STATIC
   clp_solver.cpp
   standard_form.cpp
   kkt_system.cpp
+  normal_equations.cpp
   interior_point_solver.cpp
   isolated_solver.cpp
   qps.cpp
   polish.cpp)
-target_link_libraries(oba_qp PUBLIC oba_options PRIVATE PkgConfig::CLP)
+target_link_libraries(oba_qp PUBLIC oba_options PRIVATE PkgConfig::CLP ${CHOLMOD_LIBRARY})
+target_include_directories(oba_qp PRIVATE ${CHOLMOD_INCLUDE_DIR})

@@ -341,7 +341,7 @@ void InteriorPointSolver::start_iterate(const Problem& problem) {
   rho_ = kRegularisation;
   delta_ = kRegularisation;
 
-  kkt_.setup(form_.P, form_.A);
+  kkt_.setup(form_.P, form_.A, settings.linear_system);
   if (!(has_warm_start_ && warm_initialise(problem))) initialise();
   has_warm_start_ = false;
 }

@@ -9,7 +9,8 @@
 //   Ruiz scaling) and every finite side of every bound gets a slack s ≥ 0 and
 //   a multiplier z ≥ 0; equality rows keep a free multiplier;
 // * each iteration eliminates s and z and solves the quasi-definite system of
-//   KktSystem (sparse LDLᵀ in AMD order, regularised, iteratively refined):
+//   KktSystem (sparse LDLᵀ in AMD order, or the normal equations' Cholesky when
+//   Settings::linear_system asks for it; regularised, iteratively refined):
 //   one factorisation, an affine (predictor) solve, then a corrector solve
 //   with centring σ = (μ_aff/μ)³;
 // * termination is judged on the original, unscaled problem with the same

@@ -23,11 +23,34 @@ void remember_pattern(const SparseMatrix& M, std::vector<int>& outer, std::vecto
 
 }  // namespace
 
-void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A) {
+void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A, LinearSystem form) {
   P_ = &P;
   A_ = &A;
   n_ = static_cast<int>(P.cols());
   m_ = static_cast<int>(A.rows());
+  const int size = n_ + m_;
+  const bool reuse = analysed_ && form == form_ && same_pattern(P, p_outer_, p_inner_) &&
+                     same_pattern(A, a_outer_, a_inner_);
+  form_ = form;
+  if (form == LinearSystem::NormalEquations) {
+    if (normal_.setup(P, A, reuse)) ++analyses_;
+  } else {
+    setup_quasi_definite(P, A, reuse);
+  }
+  if (!reuse) {
+    remember_pattern(P, p_outer_, p_inner_);
+    remember_pattern(A, a_outer_, a_inner_);
+    analysed_ = true;
+  }
+  rhs_.resize(size);
+  sol_.resize(size);
+  residual_.resize(size);
+  correction_.resize(size);
+  permuted_.resize(size);
+  product_.resize(size);
+}
+
+void KktSystem::setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& A, bool reuse) {
   const int size = n_ + m_;
 
   // Unpermuted upper triangle of K, every diagonal entry present. Column j < n
@@ -68,7 +91,6 @@ void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A) {
   outer[size] = pos;
   k.resizeNonZeros(pos);
 
-  const bool reuse = analysed_ && same_pattern(P, p_outer_, p_inner_) && same_pattern(A, a_outer_, a_inner_);
   if (!reuse) {
     // Fill-reducing order of the quasi-definite matrix, as SimplicialLDLT
     // would choose it, but applied here once so that factorize() works on a
@@ -85,9 +107,6 @@ void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A) {
     for (int q = 0; q < kkt_.nonZeros(); ++q)
       value_map_[static_cast<std::size_t>(std::lround(kkt_.valuePtr()[q]))] = q;
     ldlt_.analyzePattern(kkt_);
-    remember_pattern(P, p_outer_, p_inner_);
-    remember_pattern(A, a_outer_, a_inner_);
-    analysed_ = true;
     ++analyses_;
   }
   double* kkt_values = kkt_.valuePtr();
@@ -95,18 +114,12 @@ void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A) {
   diag_position_.resize(static_cast<std::size_t>(size));
   for (int c = 0; c < size; ++c)
     diag_position_[static_cast<std::size_t>(c)] = value_map_[static_cast<std::size_t>(diagonal_index[static_cast<std::size_t>(c)])];
-
-  rhs_.resize(size);
-  sol_.resize(size);
-  residual_.resize(size);
-  correction_.resize(size);
-  permuted_.resize(size);
-  product_.resize(size);
 }
 
 bool KktSystem::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta) {
   dx_ = dx;
   e_ = e;
+  if (form_ == LinearSystem::NormalEquations) return normal_.factorize(dx, e, rho, delta);
   double* values = kkt_.valuePtr();
   for (int j = 0; j < n_; ++j) values[diag_position_[static_cast<std::size_t>(j)]] = base_diagonal_[j] + dx[j] + rho;
   for (int i = 0; i < m_; ++i) values[diag_position_[static_cast<std::size_t>(n_ + i)]] = -(e[i] + delta);
@@ -131,6 +144,17 @@ void KktSystem::multiply_unregularised(const Eigen::VectorXd& v, Eigen::VectorXd
   out.tail(m_) -= e_.cwiseProduct(v.tail(m_));
 }
 
+void KktSystem::solve_regularised() {
+  if (form_ == LinearSystem::NormalEquations) {
+    normal_.solve(residual_.head(n_), residual_.tail(m_), correction_.head(n_), correction_.tail(m_));
+    return;
+  }
+  permuted_.noalias() = perm_ * residual_;
+  correction_ = ldlt_.solve(permuted_);
+  permuted_.noalias() = perm_inverse_ * correction_;
+  correction_ = permuted_;
+}
+
 double KktSystem::solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Eigen::VectorXd& x, Eigen::VectorXd& y,
                         int max_refinement_steps) {
   rhs_.head(n_) = bx;
@@ -140,10 +164,8 @@ double KktSystem::solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Ei
   residual_ = rhs_;
   double error = residual_.lpNorm<Eigen::Infinity>() / scale;
   for (int step = 0; step <= max_refinement_steps && error > 1e-15; ++step) {
-    permuted_.noalias() = perm_ * residual_;
-    correction_ = ldlt_.solve(permuted_);
-    permuted_.noalias() = perm_inverse_ * correction_;
-    sol_ += permuted_;
+    solve_regularised();
+    sol_ += correction_;
     multiply_unregularised(sol_, product_);
     residual_ = rhs_ - product_;
     const double next = residual_.lpNorm<Eigen::Infinity>() / scale;

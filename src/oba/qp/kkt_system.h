@@ -17,9 +17,16 @@
 // values and refactors numerically. The symbolic analysis is kept across
 // solves whose P and A have the same pattern (the simulation re-solves with
 // the same close pairs), so re-solving pays only the numeric work.
+//
+// LinearSystem::NormalEquations instead eliminates the rows and factors the
+// positive definite normal equations (normal_equations.h), for problems of
+// short rows such as the simulation's stage QPs; the refinement against the
+// unregularised K is the same.
 #pragma once
 
+#include "oba/qp/normal_equations.h"
 #include "oba/qp/problem.h"
+#include "oba/qp/solver.h"
 
 #include <Eigen/SparseCholesky>
 
@@ -29,9 +36,10 @@ namespace oba::qp {
 
 class KktSystem {
  public:
-  /// Prepares for matrices P (n×n, upper triangle) and A (m×n). Re-uses the
-  /// symbolic analysis when the patterns match the previous call's.
-  void setup(const SparseMatrix& P, const SparseMatrix& A);
+  /// Prepares for matrices P (n×n, upper triangle) and A (m×n), factored in
+  /// the given form. Re-uses the symbolic analysis when the form and the
+  /// patterns match the previous call's.
+  void setup(const SparseMatrix& P, const SparseMatrix& A, LinearSystem form = LinearSystem::QuasiDefinite);
 
   /// Factors K for the given diagonals. Returns false when the factorisation
   /// broke down (a zero pivot, or pivots of the wrong sign: K is not
@@ -49,6 +57,12 @@ class KktSystem {
 
  private:
   void multiply_unregularised(const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
+  void setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& A, bool reuse);
+  // correction_ = K⁻¹ residual_ with the regularised factorisation.
+  void solve_regularised();
+
+  LinearSystem form_ = LinearSystem::QuasiDefinite;
+  NormalEquations normal_;
 
   int n_ = 0, m_ = 0;
   const SparseMatrix* P_ = nullptr;

@@ -24,6 +24,11 @@ enum class Status {
 
 std::string_view to_string(Status status);
 
+/// How the interior-point method factors its Newton system (kkt_system.h):
+/// the quasi-definite LDLᵀ of the whole KKT matrix (any problem), or the
+/// Cholesky of the normal equations (problems of short rows: the stage QPs).
+enum class LinearSystem { QuasiDefinite, NormalEquations };
+
 struct Settings {
   /// Relative primal residual: ‖constraint violation‖∞ / max(1, ‖Ax‖∞, ‖x‖∞, ‖finite bounds‖∞).
   double eps_primal = 1e-9;
@@ -42,6 +47,7 @@ struct Settings {
   int stall_iterations = 0;
   double stall_accuracy = 1e-9;
   double time_limit_seconds = 1e30;
+  LinearSystem linear_system = LinearSystem::QuasiDefinite;
   bool verbose = false;
 };
 

@@ -1,0 +1,207 @@
+#include "oba/qp/normal_equations.h"
+
+#include <cholmod.h>
+
+#include <algorithm>
+
+namespace oba::qp {
+
+namespace {
+
+std::size_t at(int k) { return static_cast<std::size_t>(k); }
+
+// The least ρ of N. Eliminating the rows puts W = 1/(E + δ), up to 1/δ, on
+// the rows the iterates press against, next to variables that have no
+// curvature (the position QP's plane variables) and only ρ on their
+// diagonal once their pair's rows go slack. At the solver's ρ = 1e-10 that
+// gap left N too ill-conditioned for the refinement on infeasible QPs,
+// whose multipliers diverge (1 of 60 random infeasible position QPs ran to
+// the iteration limit, tests/qp/normal_equations_test.cpp); at 1e-9 all
+// were proven infeasible, and the refinement against the unregularised
+// matrix removes ρ from the answer either way.
+constexpr double kMinPrimalRegularisation = 1e-8;
+
+}  // namespace
+
+NormalEquations::NormalEquations() : common_(new cholmod_common) {
+  cholmod_start(common_);
+  // A failed factorisation is an answer here (the caller raises the
+  // regularisation), not something to print.
+  common_->print = 0;
+  common_->error_handler = nullptr;
+  // Simplicial LLᵀ: CHOLMOD's supernodal factorisation runs its assembly on
+  // OpenMP threads and its kernels on the system BLAS, and on the stage
+  // QPs (supernodes of a few columns) that cost twice what it saved
+  // (docs/qp.md).
+  common_->supernodal = CHOLMOD_SIMPLICIAL;
+  common_->final_ll = 1;
+  // The matrix is handed over already in AMD order (analyse()), so that
+  // CHOLMOD factors it as it stands instead of permuting a copy each time.
+  common_->nmethods = 1;
+  common_->method[0].ordering = CHOLMOD_NATURAL;
+  common_->postorder = 0;
+}
+
+NormalEquations::~NormalEquations() {
+  release();
+  cholmod_finish(common_);
+  delete common_;
+}
+
+void NormalEquations::release() {
+  cholmod_free_sparse(&matrix_, common_);
+  cholmod_free_factor(&factor_, common_);
+  for (cholmod_dense** d : {&rhs_, &sol_, &work_y_, &work_e_}) cholmod_free_dense(d, common_);
+}
+
+bool NormalEquations::setup(const SparseMatrix& P, const SparseMatrix& A, bool reuse) {
+  P_ = &P;
+  A_ = &A;
+  n_ = static_cast<int>(P.cols());
+  m_ = static_cast<int>(A.rows());
+  at_ = A.transpose();  // column r of at_ is row r of A
+  const bool analysed = !reuse || factor_ == nullptr;
+  if (analysed) analyse(P);
+  // The products a_rc · a_rj (c ≤ j), in the order analyse() placed them:
+  // by column j, then by row r of column j, then by c along row r.
+  product_.resize(product_place_.size());
+  std::size_t k = 0;
+  for (int j = 0; j < n_; ++j)
+    for (SparseMatrix::InnerIterator rj(A, j); rj; ++rj)
+      for (SparseMatrix::InnerIterator rc(at_, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc)
+        product_[k++] = rc.value() * rj.value();
+  w_.resize(m_);
+  ax_.resize(m_);
+  x_.resize(n_);
+  return analysed;
+}
+
+void NormalEquations::analyse(const SparseMatrix& P) {
+  release();
+  // The upper triangle of N unpermuted, column by column: the diagonal, P's
+  // entries, and c ≤ j for every row r through j and c on r. A marker per
+  // row index makes each column's set without sorting the products.
+  std::vector<int> outer(at(n_) + 1, 0), inner;
+  std::vector<int> mark(at(n_), -1);
+  for (int j = 0; j < n_; ++j) {
+    const std::size_t begin = inner.size();
+    auto add = [&](int i) {
+      if (mark[at(i)] == j) return;
+      mark[at(i)] = j;
+      inner.push_back(i);
+    };
+    add(j);
+    for (SparseMatrix::InnerIterator it(P, j); it; ++it) add(static_cast<int>(it.row()));
+    for (SparseMatrix::InnerIterator rj(*A_, j); rj; ++rj)
+      for (SparseMatrix::InnerIterator rc(at_, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc)
+        add(static_cast<int>(rc.row()));
+    std::sort(inner.begin() + static_cast<std::ptrdiff_t>(begin), inner.end());
+    outer[at(j) + 1] = static_cast<int>(inner.size());
+  }
+  const int entries = static_cast<int>(inner.size());
+
+  // Fill-reducing order (AMD) of that pattern.
+  cholmod_sparse pattern{};
+  pattern.nrow = pattern.ncol = static_cast<std::size_t>(n_);
+  pattern.nzmax = static_cast<std::size_t>(entries);
+  pattern.p = outer.data();
+  pattern.i = inner.data();
+  pattern.stype = 1;
+  pattern.itype = CHOLMOD_INT;
+  pattern.xtype = CHOLMOD_PATTERN;
+  pattern.dtype = CHOLMOD_DOUBLE;
+  pattern.sorted = 1;
+  pattern.packed = 1;
+  std::vector<int> order(at(n_)), position(at(n_));
+  cholmod_amd(&pattern, nullptr, 0, order.data(), common_);
+  for (int k = 0; k < n_; ++k) position[at(order[at(k)])] = k;
+
+  // The same entries in that order: entry (i, j) goes to (min, max) of
+  // (position i, position j); counted by column, then each column sorted.
+  matrix_ = cholmod_allocate_sparse(static_cast<std::size_t>(n_), static_cast<std::size_t>(n_),
+                                    static_cast<std::size_t>(entries), /*sorted=*/1, /*packed=*/1, /*stype=*/1,
+                                    CHOLMOD_REAL, common_);
+  auto* new_outer = static_cast<int*>(matrix_->p);
+  auto* new_inner = static_cast<int*>(matrix_->i);
+  std::fill(new_outer, new_outer + n_ + 1, 0);
+  auto permuted = [&](int q, int j) {
+    const int a = position[at(inner[at(q)])], b = position[at(j)];
+    return std::pair{std::min(a, b), std::max(a, b)};
+  };
+  for (int j = 0; j < n_; ++j)
+    for (int q = outer[at(j)]; q < outer[at(j) + 1]; ++q) ++new_outer[permuted(q, j).second + 1];
+  for (int k = 0; k < n_; ++k) new_outer[k + 1] += new_outer[k];
+  std::vector<int> fill(new_outer, new_outer + n_), owner(at(entries));
+  for (int j = 0; j < n_; ++j)
+    for (int q = outer[at(j)]; q < outer[at(j) + 1]; ++q) {
+      const auto [row, col] = permuted(q, j);
+      const int slot = fill[at(col)]++;
+      new_inner[slot] = row;
+      owner[at(slot)] = q;
+    }
+  // Sort each column by row, carrying the unpermuted entry along.
+  std::vector<std::pair<int, int>> column;
+  std::vector<int> place(at(entries));
+  for (int k = 0; k < n_; ++k) {
+    column.clear();
+    for (int s = new_outer[k]; s < new_outer[k + 1]; ++s) column.emplace_back(new_inner[s], owner[at(s)]);
+    std::sort(column.begin(), column.end());
+    for (std::size_t t = 0; t < column.size(); ++t) {
+      const int slot = new_outer[k] + static_cast<int>(t);
+      new_inner[slot] = column[t].first;
+      place[at(column[t].second)] = slot;
+    }
+  }
+  order_ = std::move(order);
+
+  // Where each contribution goes, in setup()'s order of the products.
+  diag_place_.resize(at(n_));
+  p_place_.clear();
+  product_place_.clear();
+  product_row_.clear();
+  std::vector<int>& where = mark;  // where[i]: entry (i, j) of the current column j
+  for (int j = 0; j < n_; ++j) {
+    for (int q = outer[at(j)]; q < outer[at(j) + 1]; ++q) where[at(inner[at(q)])] = place[at(q)];
+    diag_place_[at(j)] = where[at(j)];
+    for (SparseMatrix::InnerIterator it(P, j); it; ++it) p_place_.push_back(where[at(static_cast<int>(it.row()))]);
+    for (SparseMatrix::InnerIterator rj(*A_, j); rj; ++rj)
+      for (SparseMatrix::InnerIterator rc(at_, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc) {
+        product_place_.push_back(where[at(static_cast<int>(rc.row()))]);
+        product_row_.push_back(static_cast<int>(rj.row()));
+      }
+  }
+  factor_ = cholmod_analyze(matrix_, common_);
+  rhs_ = cholmod_zeros(static_cast<std::size_t>(n_), 1, CHOLMOD_REAL, common_);
+}
+
+bool NormalEquations::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta) {
+  rho = std::max(rho, kMinPrimalRegularisation);
+  auto* values = static_cast<double*>(matrix_->x);
+  std::fill(values, values + static_cast<int*>(matrix_->p)[n_], 0.0);
+  const double* p_values = P_->valuePtr();
+  for (std::size_t q = 0; q < p_place_.size(); ++q) values[p_place_[q]] += p_values[q];
+  for (int j = 0; j < n_; ++j) values[diag_place_[at(j)]] += dx[j] + rho;
+  for (int r = 0; r < m_; ++r) w_[r] = 1.0 / (e[r] + delta);
+  for (std::size_t k = 0; k < product_place_.size(); ++k)
+    values[product_place_[k]] += w_[product_row_[k]] * product_[k];
+  cholmod_factorize(matrix_, factor_, common_);
+  return common_->status == CHOLMOD_OK && static_cast<int>(factor_->minor) == n_;
+}
+
+void NormalEquations::solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const Eigen::Ref<const Eigen::VectorXd>& by,
+                            Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y) {
+  // N x = bx + AᵀW by, in N's order.
+  ax_ = w_.cwiseProduct(by);
+  x_ = bx;
+  x_.noalias() += A_->transpose() * ax_;
+  auto* rhs = static_cast<double*>(rhs_->x);
+  for (int k = 0; k < n_; ++k) rhs[k] = x_[order_[at(k)]];
+  cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &sol_, nullptr, &work_y_, &work_e_, common_);
+  const auto* sol = static_cast<const double*>(sol_->x);
+  for (int k = 0; k < n_; ++k) x[order_[at(k)]] = sol[k];
+  // y = W(Ax − by).
+  ax_.noalias() = *A_ * x;
+  y = w_.cwiseProduct(ax_ - by);
+}
+
+}  // namespace oba::qp

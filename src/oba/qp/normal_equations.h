@@ -1,0 +1,77 @@
+// The reduced form of KktSystem's matrix, for problems whose rows are short:
+// the rows are eliminated, leaving the normal equations
+//
+//   N = P + Dx + ρI + Aᵀ W A,   W = (E + δI)⁻¹   (n square, positive definite)
+//
+// which a supernodal sparse Cholesky (CHOLMOD) factors. A stage QP couples
+// bodies only through its pairs (the position update's plane variables and
+// rows of one pair, the cone variables of one contact), so N is the
+// body-block system of the contact graph plus one small block per pair;
+// CHOLMOD's fill-reducing order eliminates the pair blocks first, pair by
+// pair, and factors the body blocks along the contact graph with dense
+// kernels on its supernodes. A row with k nonzeros puts a k×k clique into N:
+// cheap for a stage's rows (a dozen nonzeros), ruinous for a long row, which
+// is why the general path (KktSystem's quasi-definite LDLᵀ) stays the
+// default.
+//
+// The pattern of N, the place of each product a_ri a_rj in N's values and
+// the symbolic analysis are kept while P's and A's patterns hold, so an
+// iteration only scatters W into N and refactors numerically.
+//
+// One object per thread: CHOLMOD's workspace lives in the object.
+#pragma once
+
+#include "oba/qp/problem.h"
+
+#include <vector>
+
+struct cholmod_common_struct;
+struct cholmod_sparse_struct;
+struct cholmod_factor_struct;
+struct cholmod_dense_struct;
+
+namespace oba::qp {
+
+class NormalEquations {
+ public:
+  NormalEquations();
+  ~NormalEquations();
+  NormalEquations(const NormalEquations&) = delete;
+  NormalEquations& operator=(const NormalEquations&) = delete;
+
+  /// Prepares for P (n×n, upper triangle) and A (m×n); `reuse` says that
+  /// their patterns are those of the previous call, whose analysis is kept.
+  /// Returns whether a symbolic analysis was done.
+  bool setup(const SparseMatrix& P, const SparseMatrix& A, bool reuse);
+
+  /// Factors N for the diagonals of K (see kkt_system.h). Returns false when
+  /// N is not numerically positive definite.
+  bool factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta);
+
+  /// Solves the regularised K [x; y] = [bx; by]: N x = bx + AᵀW by, y = W(Ax − by).
+  void solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const Eigen::Ref<const Eigen::VectorXd>& by,
+             Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y);
+
+ private:
+  void analyse(const SparseMatrix& P);
+  void release();
+
+  const SparseMatrix* P_ = nullptr;
+  const SparseMatrix* A_ = nullptr;
+  int n_ = 0, m_ = 0;
+  cholmod_common_struct* common_;
+  cholmod_sparse_struct* matrix_ = nullptr;  // upper triangle of N, CHOLMOD's storage
+  cholmod_factor_struct* factor_ = nullptr;
+  cholmod_dense_struct *rhs_ = nullptr, *sol_ = nullptr, *work_y_ = nullptr, *work_e_ = nullptr;
+  SparseMatrix at_;                  // Aᵀ: column r is row r of A
+  std::vector<int> order_;           // N is stored as N(order_, order_) (AMD)
+  // N's values = P's entries + diagonal + Σ w_r · a_rc a_rj, each scattered to its place.
+  std::vector<int> p_place_;         // place of each stored entry of P
+  std::vector<int> diag_place_;      // place of N(j, j)
+  std::vector<int> product_place_;   // place of each product a_rc · a_rj
+  std::vector<int> product_row_;     // its row r
+  std::vector<double> product_;      // its value
+  Eigen::VectorXd w_, ax_, x_;
+};
+
+}  // namespace oba::qp
