@@ -63,7 +63,7 @@ void restore(World& world, const std::vector<Pose>& p) {
 
 }  // namespace
 
-PositionUpdate::PositionUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
+PositionUpdate::PositionUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, position_qp_settings())) {}
 
 PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver) : solver_(std::move(solver)) {}
 

@@ -36,6 +36,18 @@ inline qp::Settings stage_qp_settings() {
   return s;
 }
 
+// The position update's QPs couple bodies only through pairs: rows of nine
+// nonzeros (a body and a pair's plane) and no equalities. Their normal
+// equations are small and sparse, and factoring them (qp/normal_equations.h)
+// costs about two thirds of the whole KKT matrix's LDLᵀ (docs/qp.md). The
+// response stages keep the general path: their momentum and joint rows are
+// equalities through every contact of a body, whose cliques would fill N.
+inline qp::Settings position_qp_settings() {
+  qp::Settings s = stage_qp_settings();
+  s.linear_system = qp::LinearSystem::NormalEquations;
+  return s;
+}
+
 // The response stages' `stalled_gap`. Their large QPs can stall just short
 // of the default accuracy: three of the 200-cube pile of the efficiency
 // experiment (momentum QPs of 5,000-6,000 variables, an acceleration QP of
