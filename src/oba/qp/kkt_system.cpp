@@ -152,7 +152,7 @@ void KktSystem::solve_regularised() {
   permuted_.noalias() = perm_ * residual_;
   correction_ = ldlt_.solve(permuted_);
   permuted_.noalias() = perm_inverse_ * correction_;
-  correction_ = permuted_;
+  correction_.swap(permuted_);
 }
 
 double KktSystem::solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Eigen::VectorXd& x, Eigen::VectorXd& y,

@@ -3,12 +3,21 @@
 #include <cholmod.h>
 
 #include <algorithm>
+#include <new>
 
 namespace oba::qp {
 
 namespace {
 
 std::size_t at(int k) { return static_cast<std::size_t>(k); }
+
+// CHOLMOD reports a failed allocation by a null result (or false); the
+// solver's callers see it as the standard library would report it.
+template <typename T>
+T* allocated(T* p) {
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
 
 // The least ρ of N. Eliminating the rows puts W = 1/(E + δ), up to 1/δ, on
 // the rows the iterates press against, next to variables that have no
@@ -113,14 +122,14 @@ void NormalEquations::analyse(const SparseMatrix& P) {
   pattern.sorted = 1;
   pattern.packed = 1;
   std::vector<int> order(at(n_)), position(at(n_));
-  cholmod_amd(&pattern, nullptr, 0, order.data(), common_);
+  if (cholmod_amd(&pattern, nullptr, 0, order.data(), common_) == 0) throw std::bad_alloc();
   for (int k = 0; k < n_; ++k) position[at(order[at(k)])] = k;
 
   // The same entries in that order: entry (i, j) goes to (min, max) of
   // (position i, position j); counted by column, then each column sorted.
-  matrix_ = cholmod_allocate_sparse(static_cast<std::size_t>(n_), static_cast<std::size_t>(n_),
-                                    static_cast<std::size_t>(entries), /*sorted=*/1, /*packed=*/1, /*stype=*/1,
-                                    CHOLMOD_REAL, common_);
+  matrix_ = allocated(cholmod_allocate_sparse(static_cast<std::size_t>(n_), static_cast<std::size_t>(n_),
+                                              static_cast<std::size_t>(entries), /*sorted=*/1, /*packed=*/1,
+                                              /*stype=*/1, CHOLMOD_REAL, common_));
   auto* new_outer = static_cast<int*>(matrix_->p);
   auto* new_inner = static_cast<int*>(matrix_->i);
   std::fill(new_outer, new_outer + n_ + 1, 0);
@@ -170,8 +179,8 @@ void NormalEquations::analyse(const SparseMatrix& P) {
         product_row_.push_back(static_cast<int>(rj.row()));
       }
   }
-  factor_ = cholmod_analyze(matrix_, common_);
-  rhs_ = cholmod_zeros(static_cast<std::size_t>(n_), 1, CHOLMOD_REAL, common_);
+  factor_ = allocated(cholmod_analyze(matrix_, common_));
+  rhs_ = allocated(cholmod_zeros(static_cast<std::size_t>(n_), 1, CHOLMOD_REAL, common_));
 }
 
 bool NormalEquations::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta) {
@@ -196,7 +205,8 @@ void NormalEquations::solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const E
   x_.noalias() += A_->transpose() * ax_;
   auto* rhs = static_cast<double*>(rhs_->x);
   for (int k = 0; k < n_; ++k) rhs[k] = x_[order_[at(k)]];
-  cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &sol_, nullptr, &work_y_, &work_e_, common_);
+  if (cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &sol_, nullptr, &work_y_, &work_e_, common_) == 0)
+    throw std::bad_alloc();
   const auto* sol = static_cast<const double*>(sol_->x);
   for (int k = 0; k < n_; ++k) x[order_[at(k)]] = sol[k];
   // y = W(Ax − by).

@@ -3,22 +3,22 @@
 //
 //   N = P + Dx + ρI + Aᵀ W A,   W = (E + δI)⁻¹   (n square, positive definite)
 //
-// which a supernodal sparse Cholesky (CHOLMOD) factors. A stage QP couples
-// bodies only through its pairs (the position update's plane variables and
-// rows of one pair, the cone variables of one contact), so N is the
-// body-block system of the contact graph plus one small block per pair;
-// CHOLMOD's fill-reducing order eliminates the pair blocks first, pair by
-// pair, and factors the body blocks along the contact graph with dense
-// kernels on its supernodes. A row with k nonzeros puts a k×k clique into N:
-// cheap for a stage's rows (a dozen nonzeros), ruinous for a long row, which
-// is why the general path (KktSystem's quasi-definite LDLᵀ) stays the
-// default.
+// which CHOLMOD's simplicial LLᵀ factors. A position QP couples bodies only
+// through its pairs (a row holds one body's variables and one pair's plane
+// variables), so N is the body-block matrix of the contact graph plus a
+// 3×3 block per pair, and the fill-reducing order (AMD) eliminates the pair
+// blocks first, pair by pair. A row with k nonzeros puts a k×k clique into
+// N: cheap for the position update's rows (nine nonzeros), ruinous for a
+// long row or an equality through every contact of a body, which is why
+// the general path (KktSystem's quasi-definite LDLᵀ) stays the default.
 //
-// The pattern of N, the place of each product a_ri a_rj in N's values and
-// the symbolic analysis are kept while P's and A's patterns hold, so an
-// iteration only scatters W into N and refactors numerically.
+// The pattern of N, its AMD order (N is stored already permuted, so that
+// CHOLMOD factors it in place), the place of each product a_rc·a_rj among
+// N's values and the symbolic analysis are kept while P's and A's patterns
+// hold; an iteration only scatters W into N and refactors numerically.
 //
-// One object per thread: CHOLMOD's workspace lives in the object.
+// One object per thread: CHOLMOD's workspace lives in the object. A failed
+// allocation inside CHOLMOD throws std::bad_alloc.
 #pragma once
 
 #include "oba/qp/problem.h"
