@@ -6,8 +6,8 @@
 // same objective, body variables and (where unique) multipliers to 1e-9 on
 // both paths, and every infeasible one is proven infeasible by its
 // certificate on the normal-equations path. (The general path, at the
-// stages' tolerances and stall rule, stops at the iteration limit on some
-// of these instead.)
+// stages' tolerances and stall rule, proves 43 of the 60 and stops at the
+// iteration limit on 17: not a requirement of its own here.)
 #include "oba/qp/interior_point_solver.h"
 #include "oba/qp/polish.h"
 #include "synthetic_position_update.h"
