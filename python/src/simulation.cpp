@@ -27,6 +27,7 @@
 #include "oba/io/checkpoint.h"
 #include "oba/io/run_outputs.h"
 #include "oba/sim/frame_stats.h"
+#include "oba/world/state_hash.h"
 #include "scene.h"
 
 namespace py = pybind11;
@@ -389,6 +390,10 @@ second) and ``bodies`` (k, 2, body indices).
       .def_property_readonly("body_kinds", &PySimulation::body_kinds,
                              "'dynamic', 'static' or 'animated' for each body.")
       .def_property_readonly("masses", &PySimulation::masses, "(n,) masses, kg (0 for static and animated bodies).")
+      .def(
+          "state_hash", [](const PySimulation& s) { return oba::state_hash(s.world()); },
+          "The state hash of the current state: stats.csv's state_hash after a frame, `oba run --hash` after the "
+          "last (docs/outputs.md#the-state-hash).")
       .def("body_index", &PySimulation::body_index, py::arg("name"), "The index of the body called `name` (KeyError).")
       .def_property_readonly(
           "frame", [](const PySimulation& s) { return s.world().frame; }, "Frames completed.")

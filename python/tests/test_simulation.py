@@ -123,6 +123,17 @@ def test_contacts_and_stats():
     assert tuple(sim.stats) == oba.STATS_COLUMNS
 
 
+def test_state_hash_is_the_stats_column_and_the_commands():
+    # The Stack after 30 frames: tests/scenes/scene_hashes_test.cpp fixes the same number.
+    sim = oba.Simulation(stack())
+    start = sim.state_hash()
+    stats = sim.step(30)
+    assert sim.state_hash() == int(stats["state_hash"]) == 5993393475115198 != start
+    assert sim.state_hash() == int(sim.stats_history["state_hash"][-1])
+    sim.reset()
+    assert sim.state_hash() == start
+
+
 def test_step_releases_the_gil_and_guards_the_state():
     sim = oba.Simulation(stack())
     seen = {"ticks": 0, "error": None}

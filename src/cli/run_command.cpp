@@ -9,6 +9,10 @@
 // never stopped. To make that possible, a run that checkpoints drops the
 // warm-start caches right after each checkpoint (resumed or not), because a
 // resumed run starts without them (src/oba/io/checkpoint.h).
+//
+// With --hash it prints the state hash of the last frame (src/oba/world/state_hash.h)
+// on standard output, the number of stats.csv's state_hash column.
+#include <cinttypes>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -21,6 +25,7 @@
 #include "oba/io/run_outputs.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/simulation.h"
+#include "oba/world/state_hash.h"
 #include "option_checks.h"
 #include "progress.h"
 #include "scene_file.h"
@@ -40,6 +45,7 @@ struct RunOptions {
   int checkpoint_every = 0;
   bool quiet = false;
   bool contacts = false;
+  bool hash = false;
   std::string dump_qp;
   // The hybrid's settings over the scene's (section 3.5), when given.
   std::optional<int> c_max;
@@ -150,6 +156,7 @@ int run(const RunOptions& opt) {
   }
   progress.finish(done);
   if (!write_glb()) return kExitFailure;
+  if (opt.hash) std::printf("%" PRIu64 "\n", state_hash(world));
   if (!opt.quiet) {
     std::string files;
     for (const std::string& name : outputs->file_names()) files += (files.empty() ? "" : ", ") + name;
@@ -191,6 +198,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress output");
   cmd->add_flag("--contacts", opt->contacts,
                 "Also write contacts.csv: every contact point and normal of every frame (for oba view)");
+  cmd->add_flag("--hash", opt->hash,
+                "Print the state hash of the last frame on standard output (stats.csv's state_hash, docs/outputs.md)");
   cmd->add_option("--dump-qp", opt->dump_qp,
                   "Write every QP of every stage into this folder as QPS files (replay with oba qp solve)");
   // A resumed run reads its settings from the scene file alone, so the

@@ -10,6 +10,7 @@ oba_add_test(sim_tests
     qp_log_test.cpp
     hybrid_test.cpp
     pendulum_test.cpp
+    state_hash_test.cpp
   LIBS oba_sim)
 
 # Minutes-long runs (CTest label "long"): the issue's 50 piles of 20 to 100

@@ -1,9 +1,10 @@
 // What one frame cost and found: the rows of the statistics CSV, whose
 // columns follow the paper's Table 2 (close pairs, collisions, contacts, QPs,
-// rollbacks) plus the time of each stage and the energies.
+// rollbacks) plus the time of each stage, the energies and the state hash.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string_view>
 
 namespace oba {
@@ -28,11 +29,13 @@ struct FrameStats {
   int energy_limited = 0;       // groups of bodies whose velocities the energy guard scaled
   int rd_events = 0;            // collisions resolved by the hybrid's retroactive detection
   double rd_seconds = 0.0;      // wall-clock time of retroactive detection
+  std::uint64_t state_hash = 0;  // of every body's state at the frame's end (world/state_hash.h), < 2^53
 
-  static constexpr std::array<std::string_view, 19> kColumns = {
+  static constexpr std::array<std::string_view, 20> kColumns = {
       "frame", "time", "seconds", "close_pairs", "critical_vertices", "collisions", "contacts", "qps",
       "rollbacks", "position_iterations", "position_seconds", "momentum_seconds", "acceleration_seconds",
-      "kinetic_energy", "potential_energy", "warnings", "energy_limited", "rd_events", "rd_seconds"};
+      "kinetic_energy", "potential_energy", "warnings", "energy_limited", "rd_events", "rd_seconds",
+      "state_hash"};
 
   std::array<double, kColumns.size()> values() const {
     return {static_cast<double>(frame), time, seconds, static_cast<double>(close_pairs),
@@ -40,7 +43,8 @@ struct FrameStats {
             static_cast<double>(contacts), static_cast<double>(qps), static_cast<double>(rollbacks),
             static_cast<double>(position_iterations), position_seconds, momentum_seconds,
             acceleration_seconds, kinetic_energy, potential_energy, static_cast<double>(warnings),
-            static_cast<double>(energy_limited), static_cast<double>(rd_events), rd_seconds};
+            static_cast<double>(energy_limited), static_cast<double>(rd_events), rd_seconds,
+            static_cast<double>(state_hash)};
   }
 };
 

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "oba/sim/free_flight.h"
+#include "oba/world/state_hash.h"
 
 namespace oba {
 namespace {
@@ -221,6 +222,7 @@ FrameStats Simulation::step() {
   stats.warnings += position.warnings + momentum.warnings + joint.warnings + acceleration.warnings;
   stats.kinetic_energy = world_.kinetic_energy();
   stats.potential_energy = world_.potential_energy();
+  stats.state_hash = state_hash(world_);
   stats.seconds = seconds_since(start);
   return stats;
 }
