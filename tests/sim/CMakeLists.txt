@@ -19,3 +19,12 @@ oba_add_test(sim_long_tests
   SOURCES random_piles_long_test.cpp stack_long_test.cpp
   LIBS oba_sim oba_scene
   LABELS long)
+
+# Whole frames of Cubejam allocate nothing outside the QP layer once warmed
+# up. It interposes malloc, which the sanitizers' allocator replaces too:
+# Release builds only.
+if(NOT OBA_SANITIZE)
+  oba_add_test(sim_allocation_tests
+    SOURCES frame_allocation_test.cpp
+    LIBS oba_sim oba_scene ${CMAKE_DL_LIBS})
+endif()

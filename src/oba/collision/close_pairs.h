@@ -44,6 +44,14 @@ class CollisionDetector {
   // either function.
   PairCache& cache(const PartPair& pair);
 
+  // Drops every pair's cache, so that the next queries start cold as a new
+  // detector's would, but keeps the storage (no allocation when the same
+  // pairs come back).
+  void forget_caches() {
+    entries_.clear();
+    next_.clear();
+  }
+
  private:
   // Caches sorted by pair: the broad phase's output is sorted too, so each
   // call matches old and new pairs in one linear merge, without hashing.

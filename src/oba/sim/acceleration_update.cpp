@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "oba/geometry/rotation.h"
 #include "oba/sim/stage_qp.h"
@@ -182,8 +183,10 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
       break;
     }
     solved = true;
-    solved_result = result;
-    for (size_t i = 0; i < contacts.size(); ++i) contact_accel_[i] = result.x.segment<3>(contact_var_[i]);
+    // A swap, not a copy: the vectors change hands without allocating, and
+    // the next solve overwrites `result` whole.
+    std::swap(solved_result, result);
+    for (size_t i = 0; i < contacts.size(); ++i) contact_accel_[i] = solved_result.x.segment<3>(contact_var_[i]);
     // Classify each cone: tip (all rows tight), interior (all slack), or side.
     int side_cases = 0;
     bool moved = false;  // a tip moved by more than the classification tolerance

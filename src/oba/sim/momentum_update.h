@@ -86,6 +86,7 @@ class MomentumUpdate {
   QpLog* log_ = nullptr;
   qp::ProblemBuilder builder_;
   qp::Problem problem_;
+  Eigen::VectorXd px_;  // P x of the energy test, in its head
   ResponseBodies bodies_;
   std::vector<double> v_minus_;
   std::vector<Vec3> impulses_;

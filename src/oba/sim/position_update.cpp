@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 
 #include "oba/collision/critical_vertices.h"
 #include "oba/geometry/rotation.h"
@@ -48,11 +47,29 @@ double pair_reach(const BodyReach& a, const BodyReach& b, const Vec3& n) {
   return std::max(0.0, (a.shift - b.shift).dot(n)) + a.sweep + b.sweep;
 }
 
-std::vector<Pose> current_poses(const World& world) {
-  std::vector<Pose> p(world.bodies.size());
+// The bodies' poses into `p`, which keeps its storage.
+void current_poses(const World& world, std::vector<Pose>& p) {
+  p.resize(world.bodies.size());
   for (size_t i = 0; i < p.size(); ++i) p[i] = world.bodies[i].pose();
-  return p;
 }
+
+// The iterates to roll back to, a stack whose pose vectors are reused from
+// push to push and run to run.
+class IterateStack {
+ public:
+  void push(const World& world) {
+    if (size_ == poses_.size()) poses_.emplace_back();
+    current_poses(world, poses_[size_++]);
+  }
+  bool empty() const { return size_ == 0; }
+  const std::vector<Pose>& back() const { return poses_[size_ - 1]; }
+  void pop_back() { --size_; }
+  void clear() { size_ = 0; }
+
+ private:
+  std::vector<std::vector<Pose>> poses_;
+  size_t size_ = 0;
+};
 
 void restore(World& world, const std::vector<Pose>& p) {
   for (size_t i = 0; i < p.size(); ++i) {
@@ -63,9 +80,79 @@ void restore(World& world, const std::vector<Pose>& p) {
 
 }  // namespace
 
-PositionUpdate::PositionUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
+// The state of one run of the loop of Table 1.
+struct PositionUpdate::Loop {
+  PositionUpdateStats stats;
+  IterateStack history;  // iterates to roll back to
+  std::vector<BodyReach> reach;
+  bool last_feasible = true, elastic = false;
+  double objective_before_step = std::numeric_limits<double>::infinity();
+  // The iterate with the least overlap beyond the tolerance (then the least
+  // objective), kept for a loop that stops at its cap.
+  std::vector<Pose> best;
+  double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
+  double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
+  qp::Result last_result;   // the last successful QP and its layout, for polish_guess
+  PositionQp::Layout last_layout;
+  Eigen::VectorXd guess_y, guess_z;
 
-PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver) : solver_(std::move(solver)) {}
+  // The state of a fresh run for `bodies` bodies; the vectors keep their storage.
+  void start(size_t bodies) {
+    stats = {};
+    history.clear();
+    reach.resize(bodies);
+    last_feasible = true;
+    elastic = false;
+    objective_before_step = std::numeric_limits<double>::infinity();
+    best_excess = std::numeric_limits<double>::infinity();
+    best_objective = 0.0;
+    excess = 0.0;
+    last_result.x.resize(0);
+  }
+};
+
+PositionUpdate::PositionUpdate(qp::Backend backend)
+    : solver_(qp::make_solver(backend, stage_qp_settings())), loop_(std::make_unique<Loop>()) {}
+
+PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver)
+    : solver_(std::move(solver)), loop_(std::make_unique<Loop>()) {}
+
+PositionUpdate::~PositionUpdate() = default;
+PositionUpdate::PositionUpdate(PositionUpdate&&) noexcept = default;
+PositionUpdate& PositionUpdate::operator=(PositionUpdate&&) noexcept = default;
+
+void PositionUpdate::clear_pairs() {
+  // Last first, so that add_pair gives pair k the storage pair k had: a run
+  // that repeats the last one's sizes then finds every critical set large
+  // enough.
+  for (auto p = pairs_.rbegin(); p != pairs_.rend(); ++p) spare_pairs_.push_back(std::move(*p));
+  pairs_.clear();
+  index_.clear();
+}
+
+int PositionUpdate::find_pair(const collision::PartPair& parts) const {
+  const auto it = std::lower_bound(index_.begin(), index_.end(), parts,
+                                   [&](int k, const collision::PartPair& key) { return pairs_[static_cast<size_t>(k)].parts < key; });
+  return it != index_.end() && pairs_[static_cast<size_t>(*it)].parts == parts ? *it : -1;
+}
+
+ClosePair& PositionUpdate::add_pair(const collision::PartPair& parts) {
+  ClosePair fresh;
+  if (!spare_pairs_.empty()) {
+    fresh = std::move(spare_pairs_.back());
+    spare_pairs_.pop_back();
+    fresh.critical_a.clear();
+    fresh.critical_b.clear();
+    fresh.plane = {};
+    fresh.nx = Vec3::UnitX();
+    fresh.ny = Vec3::UnitY();
+    fresh.load = 0.0;
+  }
+  fresh.parts = parts;
+  new_pairs_.push_back(static_cast<int>(pairs_.size()));
+  pairs_.push_back(std::move(fresh));
+  return pairs_.back();
+}
 
 double PositionUpdate::objective(const World& world, const PositionTargets& targets) {
   double total = 0.0;
@@ -94,22 +181,27 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
   }
 
   // Find current close pairs and add them to S (Table 1, first step).
-  std::vector<char> seen(pairs_.size(), 0);
+  seen_.assign(pairs_.size(), 0);
+  new_pairs_.clear();
   const auto& found = detector_.find_close_pairs(world, poses_, s.close_distance + 2.0 * max_reach);
   for (const collision::ClosePair& cp : found) {
     const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
-    auto it = index_.find(cp.parts);
-    if (it == index_.end()) {
+    int k = find_pair(cp.parts);  // the broad phase names each pair once, so new ones need no lookup
+    if (k < 0) {
       if (cp.plane.distance >= s.close_distance + pair_reach(reach[a], reach[b], cp.plane.n)) continue;
-      it = index_.emplace(cp.parts, static_cast<int>(pairs_.size())).first;
-      ClosePair fresh;
-      fresh.parts = cp.parts;
-      pairs_.push_back(std::move(fresh));
-      seen.push_back(0);
+      k = static_cast<int>(pairs_.size());
+      add_pair(cp.parts);
+      seen_.push_back(0);
     }
-    pairs_[static_cast<size_t>(it->second)].plane = cp.plane;
-    seen[static_cast<size_t>(it->second)] = 1;
+    pairs_[static_cast<size_t>(k)].plane = cp.plane;
+    seen_[static_cast<size_t>(k)] = 1;
   }
+  // The new pairs come in the broad phase's order, sorted by parts: one merge
+  // puts them into the index.
+  merged_.resize(index_.size() + new_pairs_.size());
+  const auto by_parts = [&](int i, int j) { return pairs_[static_cast<size_t>(i)].parts < pairs_[static_cast<size_t>(j)].parts; };
+  std::merge(index_.begin(), index_.end(), new_pairs_.begin(), new_pairs_.end(), merged_.begin(), by_parts);
+  index_.swap(merged_);
 
   // Every pair of S gets its plane at the current positions (never the QP's
   // δx, δy: section 3.1.4) and its critical vertices added to C.
@@ -120,7 +212,7 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
     const collision::PartPair& pp = pair.parts;
     const collision::PlacedPart pa = collision::place(world, poses_, pp.body_a, pp.part_a);
     const collision::PlacedPart pb = collision::place(world, poses_, pp.body_b, pp.part_b);
-    if (seen[k] == 0) pair.plane = collision::separating_plane(pa, pb, detector_.cache(pp), detector_.scratch());
+    if (seen_[k] == 0) pair.plane = collision::separating_plane(pa, pb, detector_.cache(pp), detector_.scratch());
     collision::tangent_frame(pair.plane.n, pair.nx, pair.ny);
     const double look_ahead =
         pair_reach(reach[static_cast<size_t>(pp.body_a)], reach[static_cast<size_t>(pp.body_b)], pair.plane.n);
@@ -159,30 +251,12 @@ void PositionUpdate::apply_step(World& world, const PositionTargets& targets, co
   }
 }
 
-// The state of one run of the loop of Table 1.
-struct PositionUpdate::Loop {
-  PositionUpdateStats stats;
-  std::vector<std::vector<Pose>> history;  // iterates to roll back to
-  std::vector<BodyReach> reach;
-  bool last_feasible = true, elastic = false;
-  double objective_before_step = std::numeric_limits<double>::infinity();
-  // The iterate with the least overlap beyond the tolerance (then the least
-  // objective), kept for a loop that stops at its cap.
-  std::vector<Pose> best;
-  double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
-  double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
-  qp::Result last_result;   // the last successful QP and its layout, for polish_guess
-  PositionQp::Layout last_layout;
-  Eigen::VectorXd guess_y, guess_z;
-};
-
 PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets) {
   const SolverSettings& s = world.settings.solver;
-  pairs_.clear();
-  index_.clear();
-  Loop loop;
-  loop.reach.resize(world.bodies.size());
-  loop.best = current_poses(world);
+  clear_pairs();
+  Loop& loop = *loop_;
+  loop.start(world.bodies.size());
+  current_poses(world, loop.best);
   bool converged = false;
   for (int iteration = 0;; ++iteration) {
     const int added = find_pairs(world, targets, loop);
@@ -223,7 +297,7 @@ void PositionUpdate::remember_best(const World& world, double objective_now, Loo
   const double positive_excess = std::max(0.0, loop.excess);
   if (positive_excess < loop.best_excess ||
       (positive_excess == loop.best_excess && objective_now < loop.best_objective)) {
-    loop.best = current_poses(world);
+    current_poses(world, loop.best);
     loop.best_excess = positive_excess;
     loop.best_objective = objective_now;
   }
@@ -269,13 +343,13 @@ void PositionUpdate::solve_step(bool active_set_guess, Loop& loop, qp::Result& r
   loop.stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
 }
 
-void PositionUpdate::take_step(World& world, const PositionTargets& targets, const qp::Result& result,
+void PositionUpdate::take_step(World& world, const PositionTargets& targets, qp::Result& result,
                                double objective_now, Loop& loop) {
   qp_builder_.read_loads(result.y, pairs_);
-  loop.last_result = result;
+  std::swap(loop.last_result, result);  // no copy: `result` is not used after the step
   loop.last_layout = qp_builder_.layout();
-  loop.history.push_back(current_poses(world));
-  apply_step(world, targets, result.x);
+  loop.history.push(world);
+  apply_step(world, targets, loop.last_result.x);
   loop.objective_before_step = objective_now;
   loop.last_feasible = true;
 }
@@ -319,11 +393,10 @@ PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& 
 }
 
 const std::vector<collision::Contact>& PositionUpdate::find_current_contacts(const World& world) {
-  pairs_.clear();
-  index_.clear();
-  const std::vector<BodyReach> no_reach(world.bodies.size());
+  clear_pairs();
+  no_reach_.assign(world.bodies.size(), BodyReach{});
   double excess = 0.0;
-  detect(world, no_reach, excess);
+  detect(world, no_reach_, excess);
   return find_contacts(world);
 }
 

@@ -33,7 +33,6 @@
 //   little as the QP can make it, with a warning.
 #pragma once
 
-#include <map>
 #include <memory>
 #include <vector>
 
@@ -73,6 +72,9 @@ class PositionUpdate {
   explicit PositionUpdate(qp::Backend backend);
   // With a solver of the caller's (tests force infeasible QPs this way).
   explicit PositionUpdate(std::unique_ptr<qp::Solver> solver);
+  ~PositionUpdate();
+  PositionUpdate(PositionUpdate&&) noexcept;
+  PositionUpdate& operator=(PositionUpdate&&) noexcept;
 
   // Moves the dynamic bodies of `world` from their current poses towards
   // `targets` (one pose per body; only dynamic bodies' are read).
@@ -83,7 +85,7 @@ class PositionUpdate {
 
   // Forgets what the narrow phase remembers between frames (witness
   // simplices, separating axes), as a fresh simulation would have it.
-  void reset_caches() { detector_ = collision::CollisionDetector(); }
+  void reset_caches() { detector_.forget_caches(); }
 
   // The close pairs S of the last run with their planes at the final positions.
   const std::vector<ClosePair>& close_pairs() const { return pairs_; }
@@ -104,7 +106,8 @@ class PositionUpdate {
   int detect(const World& world, const std::vector<BodyReach>& reach, double& max_overlap);
   void apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x);
 
-  // The steps of run, the loop of Table 1, on its state.
+  // The steps of run, the loop of Table 1, on its state (loop_, kept from
+  // run to run so that its vectors keep their capacity).
   struct Loop;
   // Each body's reach towards its target, then detect: returns the critical vertices added.
   int find_pairs(const World& world, const PositionTargets& targets, Loop& loop);
@@ -114,13 +117,19 @@ class PositionUpdate {
   static bool has_converged(const Loop& loop, int added, double objective_now, double improvement_tolerance);
   // The QP of problem_: from the last QP's active set, or by the stage-QP driver.
   void solve_step(bool active_set_guess, Loop& loop, qp::Result& result);
-  // Moves the bodies by a solved QP's step.
-  void take_step(World& world, const PositionTargets& targets, const qp::Result& result, double objective_now,
+  // Moves the bodies by a solved QP's step and keeps `result` as the last QP (swapped in: no copy).
+  void take_step(World& world, const PositionTargets& targets, qp::Result& result, double objective_now,
                  Loop& loop);
   // After a failed QP: back one iterate, or on to the elastic QP; false when even that failed.
   static bool roll_back(World& world, const qp::Result& result, Loop& loop);
   // After the loop: the best iterate if it stopped at its cap, and the statistics.
   PositionUpdateStats finish(World& world, const PositionTargets& targets, bool converged, Loop& loop);
+  // Empties S (pairs_ and its index), keeping the pairs' storage for the next ones.
+  void clear_pairs();
+  // The index in pairs_ of the pair of `parts`, or -1.
+  int find_pair(const collision::PartPair& parts) const;
+  // Appends a pair of S for `parts` (its critical sets empty), from the spare storage when there is some.
+  ClosePair& add_pair(const collision::PartPair& parts);
 
   std::unique_ptr<qp::Solver> solver_;
   std::unique_ptr<qp::Solver> fallback_;  // stage_qp.h's fallback_solver, made on first need
@@ -130,7 +139,13 @@ class PositionUpdate {
   PositionQp qp_builder_;
   qp::Problem problem_;
   std::vector<ClosePair> pairs_;  // S, in order of discovery
-  std::map<collision::PartPair, int> index_;  // S by parts
+  // The indices of pairs_ sorted by parts, for find_pair; the pairs added by
+  // the running detect are merged in at its end (new_pairs_, merged_).
+  std::vector<int> index_, new_pairs_, merged_;
+  std::vector<ClosePair> spare_pairs_;  // cleared pairs whose critical sets keep their storage
+  std::vector<char> seen_;              // per pair of S: found by the broad phase in this detect
+  std::vector<BodyReach> no_reach_;     // find_current_contacts: no look-ahead
+  std::unique_ptr<Loop> loop_;
   std::vector<Pose> poses_;
   std::vector<collision::Contact> contacts_;
   QpLog* log_ = nullptr;
