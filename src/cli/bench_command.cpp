@@ -344,7 +344,7 @@ int bench(const BenchOptions& opt) {
     std::string names;
     for (const PaperRow& r : kTable2) names += std::string(r.scene) + ", ";
     std::fprintf(stderr,
-                 "oba bench: which scenes? Give names of bundled scenes (%sefficiency) or scene files,\n"
+                 "oba bench: which scenes? Give names of bundled scenes (%sefficiency, pile-1000) or scene files,\n"
                  "or --all for the eight scenes of Table 2 (about %s on a 2-core machine, docs/results.md)\n",
                  names.c_str(), duration_text(all_seconds).c_str());
     return kExitUsage;

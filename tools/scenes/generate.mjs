@@ -310,4 +310,33 @@ function efficiency() {
     gravity: [0, 0, -10], frame_time: FRAME, frames: 300, materials: [wood], shapes, bodies });
 }
 
-cubejam(); wall(); jacks(); pendulum(); hybrid(); hourglass(); robot(); efficiency();
+// Pile-1000: 1000 cubes of 0.5 m dropped into a box, the crowded scene of
+// issue #18 (docs/results.md). A 10 x 10 x 10 block, every second layer
+// shifted by 0.1 m and each cube tilted a little so that the layers do not
+// land as columns, falls into a box 7.2 m wide with walls 4 m tall.
+function pile1000() {
+  const shapes = [
+    { name: "cube", type: "box", half_extents: [0.25, 0.25, 0.25] },
+    { name: "ground", type: "box", half_extents: [4, 4, 0.5] },
+    { name: "wall_x", type: "box", half_extents: [0.1, 3.8, 2] },
+    { name: "wall_y", type: "box", half_extents: [3.7, 0.1, 2] }];
+  const bodies = [
+    staticBox("ground", "ground", [0, 0, -0.5]),
+    staticBox("wall_west", "wall_x", [-3.7, 0, 2]), staticBox("wall_east", "wall_x", [3.7, 0, 2]),
+    staticBox("wall_south", "wall_y", [0, -3.7, 2]), staticBox("wall_north", "wall_y", [0, 3.7, 2])];
+  let k = 0;
+  for (let iz = 0; iz < 10; ++iz) for (let iy = 0; iy < 10; ++iy) for (let ix = 0; ix < 10; ++ix) {
+    const shift = iz % 2 ? 0.1 : -0.1;
+    const x = -2.925 + 0.65 * ix + shift, y = -2.925 + 0.65 * iy + shift, z = 0.6 + 0.65 * iz;
+    bodies.push({ name: `cube${k}`, shape: "cube", material: "wood", position: vec([x, y, z]),
+                  orientation: { axis: [ix + 1, iy + 2, iz + 3], degrees: ((k * 37) % 11) - 5 },
+                  color: palette[k % palette.length] });
+    ++k;
+  }
+  write("pile-1000", {
+    name: "pile-1000",
+    description: "A crowded pile (issue #18): 1000 wooden cubes of 0.5 m in a 10 x 10 x 10 block, every second layer shifted by 0.1 m and each cube tilted by up to 5 degrees, are dropped from 0.35 m up into a box 7.2 m wide with walls 4 m tall, where they pile up and come to rest.",
+    gravity: [0, 0, -10], frame_time: FRAME, frames: 600, materials: [wood], shapes, bodies });
+}
+
+cubejam(); wall(); jacks(); pendulum(); hybrid(); hourglass(); robot(); efficiency(); pile1000();
