@@ -274,7 +274,7 @@ Result InteriorPointSolver::solve(const Problem& problem) {
   for (;; ++iteration) {
     compute_residuals_scaled();
     recover(form_, problem, x_, y_hat_, result.x, result.y, result.z);
-    result.residuals = compute_residuals(problem, result.x, result.y, result.z);
+    result.residuals = compute_residuals(problem, result.x, result.y, result.z, residual_scratch_);
     const Residuals& res = result.residuals;
     const double mu = complementarity();
     if (settings.verbose)

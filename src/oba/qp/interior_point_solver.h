@@ -64,6 +64,7 @@ class InteriorPointSolver final : public Solver {
   bool dual_infeasibility_certificate(const Eigen::VectorXd& dx) const;
 
   StandardForm form_;
+  ResidualScratch residual_scratch_;  // every iteration's residuals, without allocating
   KktSystem kkt_;
   int total_ = 0;  // n + m
   // Masks of the sides present (1 or 0), and of the equality rows.

@@ -48,19 +48,34 @@ void add_side(double value, double lo, double hi, double dual, SideTotals& t) {
   if (std::isfinite(hi)) t.bound_norm = std::max(t.bound_norm, std::abs(hi));
 }
 
+// The first `n` entries of `buffer`, grown if it is shorter.
+Eigen::VectorBlock<Eigen::VectorXd> head_of(Eigen::VectorXd& buffer, Eigen::Index n) {
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.head(n);
+}
+
 }  // namespace
 
 Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                             const Eigen::VectorXd& z) {
-  const Eigen::VectorXd px = p.P.selfadjointView<Eigen::Upper>() * x;
-  const Eigen::VectorXd ax = p.A * x;
-  const Eigen::VectorXd aty = p.A.transpose() * y;
+  ResidualScratch scratch;
+  return compute_residuals(p, x, y, z, scratch);
+}
+
+Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                            const Eigen::VectorXd& z, ResidualScratch& scratch) {
+  auto px = head_of(scratch.px, x.size());
+  auto ax = head_of(scratch.ax, p.A.rows());
+  auto aty = head_of(scratch.aty, p.A.cols());
+  px.noalias() = p.P.selfadjointView<Eigen::Upper>() * x;
+  ax.noalias() = p.A * x;
+  aty.noalias() = p.A.transpose() * y;
   SideTotals t;
   for (Eigen::Index i = 0; i < ax.size(); ++i) add_side(ax[i], p.l[i], p.u[i], y[i], t);
   for (Eigen::Index j = 0; j < x.size(); ++j) add_side(x[j], p.xl[j], p.xu[j], z[j], t);
 
   Residuals r;
-  auto inf_norm = [](const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; };
+  auto inf_norm = [](const auto& v) { return v.size() ? v.template lpNorm<Eigen::Infinity>() : 0.0; };
   r.primal = t.violation;
   r.dual = std::max(inf_norm(px + p.q - aty - z), t.sign_violation);
   r.primal_relative = r.primal / std::max({1.0, inf_norm(ax), inf_norm(x), t.bound_norm});

@@ -63,6 +63,17 @@ struct Residuals {
 Residuals compute_residuals(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                             const Eigen::VectorXd& z);
 
+/// The products Px, Ax and Aᵀy of compute_residuals, in the heads of buffers
+/// that only grow: a caller that keeps one computes residuals of QPs of any
+/// size without allocating once it has met the largest.
+struct ResidualScratch {
+  Eigen::VectorXd px, ax, aty;
+};
+
+/// The same residuals, the products in `scratch`.
+Residuals compute_residuals(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                            const Eigen::VectorXd& z, ResidualScratch& scratch);
+
 struct Result {
   Status status = Status::NumericalFailure;
   Eigen::VectorXd x;  ///< primal solution (n)
