@@ -6,11 +6,7 @@
 // What may still allocate, and is counted and printed but not asserted: the
 // QP layer (src/oba/qp: the problems' Eigen vectors and sparse matrices,
 // sized per QP, the interior-point iteration, the polish and their sparse
-// LDLᵀ factorisations), whose storage issue #18's structured solve replaces;
-// and, in the position loop, the vectors of the active-set guess
-// (PositionQp::carry_duals's duals and solve_step's zero start), Eigen
-// vectors sized per QP that a QP of another size reallocates, which #18's
-// warm starts across frames rework.
+// LDLᵀ factorisations), whose storage issue #18's structured solve replaces.
 //
 // The frame measured is a repeated one: after warm-up frames the state is
 // saved, a few frames run, the state is restored and the same frames run
@@ -172,11 +168,8 @@ std::string innermost_oba_function(const FunctionTable& table, const Recorded& r
   return "";
 }
 
-// The QP layer, and the position loop's active-set guess (see the head of this file).
-bool may_allocate(const std::string& mangled) {
-  return mangled.starts_with("_ZN3oba2qp") || mangled.starts_with("_ZNK3oba2qp") ||
-         mangled.starts_with("_ZNK3oba10PositionQp11carry_duals") ||
-         mangled.starts_with("_ZN3oba14PositionUpdate10solve_step");
+bool in_qp_layer(const std::string& mangled) {
+  return mangled.starts_with("_ZN3oba2qp") || mangled.starts_with("_ZNK3oba2qp");
 }
 
 std::string demangled(const std::string& mangled) {
@@ -246,16 +239,16 @@ TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpLayer) {
   std::map<std::string, long> outside, qp;
   for (long k = 0; k < std::min(total, kMaxRecorded); ++k) {
     const std::string f = innermost_oba_function(table, recorded[static_cast<size_t>(k)]);
-    (may_allocate(f) ? qp : outside)[f.empty() ? "(no oba function)" : demangled(f)] += 1;
+    (in_qp_layer(f) ? qp : outside)[f.empty() ? "(no oba function)" : demangled(f)] += 1;
   }
   long qp_total = 0;
   for (const auto& [f, n] : qp) qp_total += n;
-  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP layer and the guess\n", kMeasured,
+  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP layer\n", kMeasured,
               kWarmUp, total, qp_total);
   for (const auto& [f, n] : qp) std::printf("  %6ld  %s\n", n, f.c_str());
   std::string report;
   for (const auto& [f, n] : outside) report += "  " + std::to_string(n) + "  " + f + "\n";
-  EXPECT_TRUE(outside.empty()) << "allocations outside the QP layer and the guess in a warmed-up frame:\n" << report;
+  EXPECT_TRUE(outside.empty()) << "allocations outside the QP layer in a warmed-up frame:\n" << report;
   ASSERT_LT(total, kMaxRecorded);
 }
 

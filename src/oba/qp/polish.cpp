@@ -194,8 +194,8 @@ bool polish(const Problem& problem, Result& result, double tolerance) {
   return polish_with(problem, result, tolerance, kAfterSolve);
 }
 
-bool polish_guess(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                  const Eigen::VectorXd& z, Result& result, double tolerance) {
+bool polish_guess(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
+                  Eigen::Ref<const Eigen::VectorXd> z, Result& result, double tolerance) {
   if (x.size() != problem.num_variables() || z.size() != problem.num_variables() ||
       y.size() != problem.num_constraints()) {
     return false;

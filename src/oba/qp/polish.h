@@ -34,7 +34,8 @@ bool polish(const Problem& problem, Result& result, double tolerance = 1e-9);
 // and every dual sign to `tolerance`, when it is the QP's exact optimum.
 // Returns whether it did; `result` then holds that point (status Optimal,
 // no iterations), and is left alone otherwise.
-bool polish_guess(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                  const Eigen::VectorXd& z, Result& result, double tolerance = 1e-9);
+// The guess may be the head of a longer buffer (qp::grown_head).
+bool polish_guess(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
+                  Eigen::Ref<const Eigen::VectorXd> z, Result& result, double tolerance = 1e-9);
 
 }  // namespace oba::qp

@@ -48,13 +48,12 @@ void add_side(double value, double lo, double hi, double dual, SideTotals& t) {
   if (std::isfinite(hi)) t.bound_norm = std::max(t.bound_norm, std::abs(hi));
 }
 
-// The first `n` entries of `buffer`, grown if it is shorter.
-Eigen::VectorBlock<Eigen::VectorXd> head_of(Eigen::VectorXd& buffer, Eigen::Index n) {
+}  // namespace
+
+Eigen::VectorBlock<Eigen::VectorXd> grown_head(Eigen::VectorXd& buffer, Eigen::Index n) {
   if (buffer.size() < n) buffer.resize(n);
   return buffer.head(n);
 }
-
-}  // namespace
 
 Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                             const Eigen::VectorXd& z) {
@@ -64,9 +63,9 @@ Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Ei
 
 Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                             const Eigen::VectorXd& z, ResidualScratch& scratch) {
-  auto px = head_of(scratch.px, x.size());
-  auto ax = head_of(scratch.ax, p.A.rows());
-  auto aty = head_of(scratch.aty, p.A.cols());
+  auto px = grown_head(scratch.px, x.size());
+  auto ax = grown_head(scratch.ax, p.A.rows());
+  auto aty = grown_head(scratch.aty, p.A.cols());
   px.noalias() = p.P.selfadjointView<Eigen::Upper>() * x;
   ax.noalias() = p.A * x;
   aty.noalias() = p.A.transpose() * y;

@@ -63,6 +63,11 @@ struct Residuals {
 Residuals compute_residuals(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                             const Eigen::VectorXd& z);
 
+/// The first `n` entries of `buffer`, which grows (and only grows) to hold
+/// them: scratch vectors of QPs of changing sizes that stop allocating once
+/// they have met the largest.
+Eigen::VectorBlock<Eigen::VectorXd> grown_head(Eigen::VectorXd& buffer, Eigen::Index n);
+
 /// The products Px, Ax and Aᵀy of compute_residuals, in the heads of buffers
 /// that only grow: a caller that keeps one computes residuals of QPs of any
 /// size without allocating once it has met the largest.

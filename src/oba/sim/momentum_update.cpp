@@ -206,10 +206,9 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
     stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
     if (!stage_failed(result)) {
       // P x into the head of a buffer that only grows: no allocation once it is large enough.
-      const Eigen::Index n = result.x.size();
-      if (px_.size() < n) px_.resize(n);
-      px_.head(n).noalias() = problem_.P.selfadjointView<Eigen::Upper>() * result.x;
-      const double after = 0.5 * result.x.dot(px_.head(n));
+      auto px = qp::grown_head(px_, result.x.size());
+      px.noalias() = problem_.P.selfadjointView<Eigen::Upper>() * result.x;
+      const double after = 0.5 * result.x.dot(px);
       if (bounce == Bounce::kFrictionless || bounce == Bounce::kSoft ||
           after <= stats.kinetic_before * (1.0 + 1e-12) + rounding) {
         break;

@@ -194,11 +194,12 @@ void PositionQp::read_loads(const Eigen::VectorXd& y, std::span<ClosePair> pairs
 }
 
 bool PositionQp::carry_duals(const Layout& earlier, const Eigen::VectorXd& y_earlier,
-                             const Eigen::VectorXd& z_earlier, Eigen::VectorXd& y, Eigen::VectorXd& z) const {
+                             const Eigen::VectorXd& z_earlier, Eigen::Ref<Eigen::VectorXd> y,
+                             Eigen::Ref<Eigen::VectorXd> z) const {
   if (earlier.elastic || layout_.elastic || earlier.pair_var.size() > layout_.pair_var.size()) return false;
-  y = Eigen::VectorXd::Zero(builder_.num_rows());
-  z = Eigen::VectorXd::Zero(builder_.num_variables());
-  auto carry = [&](int from, int to, int count, const Eigen::VectorXd& src, Eigen::VectorXd& dst) {
+  y.setZero();
+  z.setZero();
+  auto carry = [&](int from, int to, int count, const Eigen::VectorXd& src, Eigen::Ref<Eigen::VectorXd> dst) {
     if (from >= 0 && to >= 0) dst.segment(to, count) = src.segment(from, count);
   };
   for (size_t b = 0; b < layout_.body_var.size() && b < earlier.body_var.size(); ++b) {

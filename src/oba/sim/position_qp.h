@@ -71,9 +71,10 @@ class PositionQp {
   // `earlier`, to where the same rows and variables are in the QP last
   // built; what is new since gets 0. Within a frame S and C only grow, so
   // the earlier pairs and critical vertices are each a prefix of today's.
-  // Returns false (and leaves y, z alone) when either QP is elastic.
+  // y and z have the sizes of the QP last built (rows, variables). Returns
+  // false (and leaves y, z alone) when either QP is elastic.
   bool carry_duals(const Layout& earlier, const Eigen::VectorXd& y_earlier, const Eigen::VectorXd& z_earlier,
-                   Eigen::VectorXd& y, Eigen::VectorXd& z) const;
+                   Eigen::Ref<Eigen::VectorXd> y, Eigen::Ref<Eigen::VectorXd> z) const;
 
  private:
   void add_vertex_row(const World& world, const ClosePair& pair, int pair_var, const Vec3& origin, int body,

@@ -94,7 +94,7 @@ struct PositionUpdate::Loop {
   double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
   qp::Result last_result;   // the last successful QP and its layout, for polish_guess
   PositionQp::Layout last_layout;
-  Eigen::VectorXd guess_y, guess_z;
+  Eigen::VectorXd guess_x, guess_y, guess_z;  // in their heads (qp::grown_head)
 
   // The state of a fresh run for `bodies` bodies; the vectors keep their storage.
   void start(size_t bodies) {
@@ -319,12 +319,14 @@ void PositionUpdate::solve_step(bool active_set_guess, Loop& loop, qp::Result& r
   // then replaces the interior-point solve by a few factorisations. The
   // tail of a pressed pile, where each QP moves the bodies a little less,
   // is made of such QPs (docs/position-update.md).
+  // The guess lives in the heads of buffers that only grow (no allocation).
+  const Eigen::Index n = problem_.num_variables(), m = problem_.num_constraints();
   const bool guessed =
       active_set_guess && loop.last_feasible && loop.last_result.x.size() > 0 &&
-      qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z, loop.guess_y,
-                              loop.guess_z) &&
-      qp::polish_guess(problem_, Eigen::VectorXd::Zero(problem_.num_variables()), loop.guess_y, loop.guess_z,
-                       result);
+      qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z,
+                              qp::grown_head(loop.guess_y, m), qp::grown_head(loop.guess_z, n)) &&
+      qp::polish_guess(problem_, qp::grown_head(loop.guess_x, n).setZero(), loop.guess_y.head(m),
+                       loop.guess_z.head(n), result);
   const int pairs = static_cast<int>(pairs_.size());
   if (guessed) {
     ++loop.stats.qps;
