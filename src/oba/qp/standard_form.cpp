@@ -196,20 +196,22 @@ void recover(const StandardForm& f, const Problem& p, const Eigen::VectorXd& x_b
   const int n = f.n;
   x = f.d.cwiseProduct(x_bar);
   y.setZero(p.num_constraints());
-  z.setZero(n);
-  // ζ_j: the dual of variable j's effective bounds, in original units.
-  Eigen::VectorXd zeta(n);
-  for (int j = 0; j < n; ++j) zeta[j] = y_hat[j] / (f.c * f.d[j]);
+  // ζ_j: the dual of variable j's effective bounds, in original units, held
+  // in z until it is handed out (no vector of its own to allocate).
+  z.resize(n);
+  for (int j = 0; j < n; ++j) z[j] = y_hat[j] / (f.c * f.d[j]);
   for (int r = 0; r < f.m; ++r) {
     const int source = f.row_source[static_cast<std::size_t>(r)];
     const double dual = y_hat[n + r] * f.e[r] / f.c;
     if (source >= 0) y[source] = dual;
-    else zeta[-source - 1] += dual;
+    else z[-source - 1] += dual;
   }
   // Hand each side's share to the row or bound it came from.
   for (int j = 0; j < n; ++j) {
     const auto uj = static_cast<std::size_t>(j);
-    const double lower_part = std::max(zeta[j], 0.0), upper_part = std::min(zeta[j], 0.0);
+    const double zeta = z[j];
+    z[j] = 0.0;
+    const double lower_part = std::max(zeta, 0.0), upper_part = std::min(zeta, 0.0);
     if (f.lo_source[uj] < 0) z[j] += lower_part;
     else y[f.lo_source[uj]] += lower_part / f.lo_coefficient[uj];
     if (f.hi_source[uj] < 0) z[j] += upper_part;
