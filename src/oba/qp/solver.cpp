@@ -50,17 +50,31 @@ void add_side(double value, double lo, double hi, double dual, SideTotals& t) {
 
 }  // namespace
 
+Eigen::VectorBlock<Eigen::VectorXd> grown_head(Eigen::VectorXd& buffer, Eigen::Index n) {
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.head(n);
+}
+
 Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                             const Eigen::VectorXd& z) {
-  const Eigen::VectorXd px = p.P.selfadjointView<Eigen::Upper>() * x;
-  const Eigen::VectorXd ax = p.A * x;
-  const Eigen::VectorXd aty = p.A.transpose() * y;
+  ResidualScratch scratch;
+  return compute_residuals(p, x, y, z, scratch);
+}
+
+Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                            const Eigen::VectorXd& z, ResidualScratch& scratch) {
+  auto px = grown_head(scratch.px, x.size());
+  auto ax = grown_head(scratch.ax, p.A.rows());
+  auto aty = grown_head(scratch.aty, p.A.cols());
+  px.noalias() = p.P.selfadjointView<Eigen::Upper>() * x;
+  ax.noalias() = p.A * x;
+  aty.noalias() = p.A.transpose() * y;
   SideTotals t;
   for (Eigen::Index i = 0; i < ax.size(); ++i) add_side(ax[i], p.l[i], p.u[i], y[i], t);
   for (Eigen::Index j = 0; j < x.size(); ++j) add_side(x[j], p.xl[j], p.xu[j], z[j], t);
 
   Residuals r;
-  auto inf_norm = [](const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; };
+  auto inf_norm = [](const auto& v) { return v.size() ? v.template lpNorm<Eigen::Infinity>() : 0.0; };
   r.primal = t.violation;
   r.dual = std::max(inf_norm(px + p.q - aty - z), t.sign_violation);
   r.primal_relative = r.primal / std::max({1.0, inf_norm(ax), inf_norm(x), t.bound_norm});
