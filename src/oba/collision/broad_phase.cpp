@@ -93,13 +93,16 @@ double BroadPhase::refit() {
   return area;
 }
 
-const std::vector<PartPair>& BroadPhase::find_pairs(const World& world, std::span<const Pose> poses, double margin) {
+const std::vector<PartPair>& BroadPhase::find_pairs(const World& world, std::span<const Pose> poses, double margin,
+                                                    std::span<const int> bodies) {
   pairs_.clear();
   const double grow = 0.5 * margin;
   const size_t previous = proxies_.size();
   proxies_.clear();
   dynamic_.resize(world.bodies.size());
-  for (size_t b = 0; b < world.bodies.size(); ++b) {
+  const size_t count = bodies.empty() ? world.bodies.size() : bodies.size();
+  for (size_t k_body = 0; k_body < count; ++k_body) {
+    const size_t b = bodies.empty() ? k_body : static_cast<size_t>(bodies[k_body]);
     const Body& body = world.bodies[b];
     dynamic_[b] = body.is_dynamic() ? 1 : 0;
     const Mat3 r = poses[b].rotation();

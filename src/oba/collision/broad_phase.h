@@ -60,7 +60,11 @@ class BroadPhase {
   // The pairs of parts whose boxes, each grown by margin/2, overlap: every
   // pair of parts closer than `margin` is among them. `poses` has one pose
   // per body of `world`. The result stays valid until the next call.
-  const std::vector<PartPair>& find_pairs(const World& world, std::span<const Pose> poses, double margin);
+  // With `bodies` (increasing indices), only those bodies' parts take part
+  // and only their poses are read: an island's bodies and the bodies that
+  // cannot move (sim/islands.h).
+  const std::vector<PartPair>& find_pairs(const World& world, std::span<const Pose> poses, double margin,
+                                          std::span<const int> bodies = {});
 
   // Tree rebuilds so far (refits are the rest of the calls).
   int rebuilds() const { return rebuilds_; }

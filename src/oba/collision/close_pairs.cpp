@@ -10,7 +10,9 @@ PlacedPart place(const World& world, std::span<const Pose> poses, int body, int 
 }
 
 const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world, std::span<const Pose> poses,
-                                                                  double close_distance) {
+                                                                  double close_distance,
+                                                                  std::span<const int> bodies,
+                                                                  std::span<const char> moving) {
   close_.clear();
   next_.clear();
   size_t old = 0;
@@ -20,8 +22,14 @@ const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& w
       if (entries_[old].kept) next_.push_back(Entry{entries_[old].pair, entries_[old].cache, false});
     }
   };
-  for (const PartPair& pair : broad_.find_pairs(world, poses, close_distance)) {
+  for (const PartPair& pair : broad_.find_pairs(world, poses, close_distance, bodies)) {
     carry_until(&pair);
+    if (!moving.empty() && moving[static_cast<size_t>(pair.body_a)] == 0 &&
+        moving[static_cast<size_t>(pair.body_b)] == 0) {
+      // Its cache, if any, stays as it was.
+      if (old < entries_.size() && entries_[old].pair == pair) next_.push_back(entries_[old++]);
+      continue;
+    }
     Entry entry{pair, PairCache{}, false};
     if (old < entries_.size() && entries_[old].pair == pair) entry.cache = entries_[old++].cache;
     const PlacedPart a = place(world, poses, pair.body_a, pair.part_a);
@@ -41,6 +49,28 @@ PairCache& CollisionDetector::cache(const PartPair& pair) {
   if (it == entries_.end() || it->pair != pair) it = entries_.insert(it, Entry{pair, PairCache{}, false});
   it->kept = true;
   return it->cache;
+}
+
+void CollisionDetector::lend_caches(std::span<const int> owner, std::span<CollisionDetector* const> to) {
+  next_.clear();
+  for (Entry& e : entries_) {
+    const int a = owner[static_cast<size_t>(e.pair.body_a)], b = owner[static_cast<size_t>(e.pair.body_b)];
+    if (a == -2 || b == -2) {
+      next_.push_back(e);
+    } else if (std::max(a, b) >= 0 && (a < 0 || b < 0 || a == b)) {
+      // Appended in pair order, each detector's list stays sorted.
+      to[static_cast<size_t>(std::max(a, b))]->entries_.push_back(e);
+    }
+  }
+  std::swap(entries_, next_);
+}
+
+void CollisionDetector::take_caches(CollisionDetector& from) {
+  const size_t middle = entries_.size();
+  entries_.insert(entries_.end(), from.entries_.begin(), from.entries_.end());
+  from.entries_.clear();
+  std::inplace_merge(entries_.begin(), entries_.begin() + static_cast<std::ptrdiff_t>(middle), entries_.end(),
+                     [](const Entry& x, const Entry& y) { return x.pair < y.pair; });
 }
 
 const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world) {

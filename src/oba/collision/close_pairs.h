@@ -30,9 +30,13 @@ class CollisionDetector {
  public:
   // The close pairs of `world` with its bodies at `poses` (one per body):
   // separating plane distance below `close_distance`, or overlapping. Sorted
-  // by PartPair; valid until the next call.
+  // by PartPair; valid until the next call. With `bodies` (increasing), only
+  // pairs among those bodies (BroadPhase::find_pairs); with `moving` (one
+  // flag per body), only pairs with a flagged body: two bodies at rest skip
+  // the narrow phase (sleeping islands, sim/islands.h).
   const std::vector<ClosePair>& find_close_pairs(const World& world, std::span<const Pose> poses,
-                                                 double close_distance);
+                                                 double close_distance, std::span<const int> bodies = {},
+                                                 std::span<const char> moving = {});
   // The same at the bodies' own poses and the scene's close distance.
   const std::vector<ClosePair>& find_close_pairs(const World& world);
 
@@ -43,6 +47,16 @@ class CollisionDetector {
   // of find_close_pairs. The reference is valid until the next call of
   // either function.
   PairCache& cache(const PartPair& pair);
+
+  // The per-pair caches move between detectors, so that what a pair
+  // remembers depends on the pair alone, not on which detector (which
+  // island's worker) last saw it. `owner` gives per body the detector of
+  // `to` that takes its pairs, -1 for a body that cannot move (it takes no
+  // side) and -2 for a body whose pairs stay here (asleep). A pair of two
+  // bodies of different detectors is dropped: its bodies are beyond reach.
+  void lend_caches(std::span<const int> owner, std::span<CollisionDetector* const> to);
+  // Takes back every cache of `from` (leaving it none).
+  void take_caches(CollisionDetector& from);
 
  private:
   // Caches sorted by pair: the broad phase's output is sorted too, so each

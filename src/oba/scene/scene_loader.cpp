@@ -163,7 +163,7 @@ class SceneReader {
                          {"objective", "close_distance", "slab_width", "rotation_bound", "overlap_tolerance",
                           "contact_tolerance", "improvement_tolerance", "max_position_iterations",
                           "acceleration_iterations", "restitution_threshold", "qp_backend", "hybrid", "look_ahead",
-                          "active_set_guess"});
+                          "active_set_guess", "sleep", "threads"});
     if (const std::optional<int> objective = o.choice("objective", {"diameter", "mass"}, false)) {
       v.objective = *objective == 0 ? PositionObjective::kDiameterWeighted : PositionObjective::kMassWeighted;
     }
@@ -189,6 +189,15 @@ class SceneReader {
       v.hybrid_max_collisions = h.int_or("c_max", v.hybrid_max_collisions, 0, 1000000);
       v.hybrid_min_velocity = h.number_or("v_min", v.hybrid_min_velocity, Range::kNonNegative);
     }
+    if (const Json* sleep = o.get("sleep")) {
+      const ObjectReader z(*sleep, o.pointer("sleep"), d_, {"enabled", "linear_speed", "angular_speed", "frames"});
+      SleepSettings& w = v.sleep;
+      w.enabled = z.bool_or("enabled", w.enabled);
+      w.linear_speed = z.number_or("linear_speed", w.linear_speed, Range::kNonNegative);
+      w.angular_speed = z.number_or("angular_speed", w.angular_speed, Range::kNonNegative);
+      w.frames = z.int_or("frames", w.frames, 1, 1000000);
+    }
+    v.threads = o.int_or("threads", v.threads, 0, 1024);
   }
 
   void read_material(const Json& value, const std::string& pointer) {

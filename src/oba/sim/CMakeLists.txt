@@ -1,5 +1,6 @@
 add_library(oba_sim STATIC
   free_flight.cpp
+  islands.cpp
   position_qp.cpp
   position_update.cpp
   stage_qp.cpp
@@ -8,4 +9,6 @@ add_library(oba_sim STATIC
   acceleration_update.cpp
   retroactive_detection.cpp
   simulation.cpp)
-target_link_libraries(oba_sim PUBLIC oba_world oba_collision oba_qp)
+# oneTBB (Debian's libtbb-dev) runs the islands of a frame on all cores.
+find_package(TBB REQUIRED)
+target_link_libraries(oba_sim PUBLIC oba_world oba_collision oba_qp PRIVATE TBB::tbb)

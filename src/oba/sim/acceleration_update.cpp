@@ -105,7 +105,7 @@ void AccelerationUpdate::build(const World& world, std::span<const collision::Co
   }
 
   // Joints: (a_b + α_b × r_b + extra_b) − (a_a + α_a × r_a + extra_a) = 0.
-  for (const Joint& j : world.joints) {
+  for (const Joint& j : joints_) {
     const Body& a = world.bodies[static_cast<size_t>(j.body_a)];
     const Vec3 point = a.x + a.q * j.anchor_a;
     Vec3 known = -velocity_product_terms(a, point);
@@ -119,15 +119,31 @@ void AccelerationUpdate::build(const World& world, std::span<const collision::Co
   builder_.build(problem_);
 }
 
-AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const collision::Contact> all_contacts) {
-  const auto start = std::chrono::steady_clock::now();
-  AccelerationUpdateStats stats;
-  const double dt = world.settings.frame_time;
+AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const collision::Contact> contacts) {
   for (Body& b : world.bodies) {
     if (!b.is_dynamic()) continue;
     b.a = world.settings.gravity;
     b.alpha = Vec3::Zero();
   }
+  return solve(world, contacts, world.joints);
+}
+
+AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const collision::Contact> contacts,
+                                                  std::span<const Joint> joints, std::span<const int> bodies) {
+  for (int i : bodies) {
+    Body& b = world.bodies[static_cast<size_t>(i)];
+    b.a = world.settings.gravity;
+    b.alpha = Vec3::Zero();
+  }
+  return solve(world, contacts, joints);
+}
+
+AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const collision::Contact> all_contacts,
+                                                  std::span<const Joint> joints) {
+  const auto start = std::chrono::steady_clock::now();
+  AccelerationUpdateStats stats;
+  const double dt = world.settings.frame_time;
+  joints_ = joints;
   // Only static contacts (v⁺ = 0) carry forces (section 3.2.2). A receding
   // contact that kept its cone would be held back to halt within the frame
   // (its tip below): the body would rise by ½ v⁺ Δt at no cost of kinetic
@@ -137,7 +153,7 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     if (c.n.dot(relative_contact_velocity(world, c)) <= kStaticVelocity) static_contacts_.push_back(c);
   }
   const std::span<const collision::Contact> contacts = static_contacts_;
-  bodies_.collect(world, contacts, world.joints);
+  bodies_.collect(world, contacts, joints_);
   contact_accel_.assign(contacts.size(), Vec3::Zero());
   if (bodies_.bodies().empty()) return stats;
 

@@ -55,6 +55,10 @@ class AccelerationUpdate {
   // contact (v⁺ = 0, section 3.2.2) or linked by joints, gravity alone for
   // the others. Receding contacts carry no force.
   AccelerationUpdateStats apply(World& world, std::span<const collision::Contact> contacts);
+  // The same for one island (sim/islands.h): its `bodies` (dynamic) get
+  // gravity alone unless the QP over its contacts and `joints` says otherwise.
+  AccelerationUpdateStats apply(World& world, std::span<const collision::Contact> contacts,
+                                std::span<const Joint> joints, std::span<const int> bodies);
 
   // Whether body b had variables in the last QP (touched by a contact or joint).
   bool in_last_qp(int body) const { return bodies_.variable(body) >= 0; }
@@ -66,6 +70,8 @@ class AccelerationUpdate {
   void set_log(QpLog* log) { log_ = log; }
 
  private:
+  AccelerationUpdateStats solve(World& world, std::span<const collision::Contact> contacts,
+                                std::span<const Joint> joints);
   void build(const World& world, std::span<const collision::Contact> contacts);
 
   std::unique_ptr<qp::Solver> solver_;
@@ -74,6 +80,7 @@ class AccelerationUpdate {
   qp::ProblemBuilder builder_;
   qp::Problem problem_;
   ResponseBodies bodies_;
+  std::span<const Joint> joints_;  // those of the call being solved
   std::vector<collision::Contact> static_contacts_;  // those of the last call's contacts that carry force
   std::vector<Vec3> tips_;         // â(q) per contact
   std::vector<double> friction_;   // μ per contact

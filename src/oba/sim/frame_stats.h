@@ -28,11 +28,13 @@ struct FrameStats {
   int energy_limited = 0;       // groups of bodies whose velocities the energy guard scaled
   int rd_events = 0;            // collisions resolved by the hybrid's retroactive detection
   double rd_seconds = 0.0;      // wall-clock time of retroactive detection
+  int awake_bodies = 0;         // dynamic bodies not asleep at the frame's end
+  int islands = 0;              // islands solved (the awake ones, after merges)
 
-  static constexpr std::array<std::string_view, 19> kColumns = {
+  static constexpr std::array<std::string_view, 21> kColumns = {
       "frame", "time", "seconds", "close_pairs", "critical_vertices", "collisions", "contacts", "qps",
       "rollbacks", "position_iterations", "position_seconds", "momentum_seconds", "acceleration_seconds",
-      "kinetic_energy", "potential_energy", "warnings", "energy_limited", "rd_events", "rd_seconds"};
+      "kinetic_energy", "potential_energy", "warnings", "energy_limited", "rd_events", "rd_seconds", "awake_bodies", "islands"};
 
   std::array<double, kColumns.size()> values() const {
     return {static_cast<double>(frame), time, seconds, static_cast<double>(close_pairs),
@@ -40,7 +42,8 @@ struct FrameStats {
             static_cast<double>(contacts), static_cast<double>(qps), static_cast<double>(rollbacks),
             static_cast<double>(position_iterations), position_seconds, momentum_seconds,
             acceleration_seconds, kinetic_energy, potential_energy, static_cast<double>(warnings),
-            static_cast<double>(energy_limited), static_cast<double>(rd_events), rd_seconds};
+            static_cast<double>(energy_limited), static_cast<double>(rd_events), rd_seconds,
+            static_cast<double>(awake_bodies), static_cast<double>(islands)};
   }
 };
 

@@ -54,6 +54,7 @@ Vec3 critical_vertex_point(const World& world, int body, int part, int vertex, c
 }
 
 void PositionQp::build(const World& world, const PositionTargets& targets, std::span<const ClosePair> pairs,
+                       std::span<const Joint> joints,
                        bool elastic, qp::Problem& out) {
   builder_.clear();
   vertex_rows_ = 0;
@@ -78,7 +79,7 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
     mark(pair.parts.body_a, false);
     mark(pair.parts.body_b, false);
   }
-  for (const Joint& j : world.joints) {
+  for (const Joint& j : joints) {
     mark(j.body_a, true);
     mark(j.body_b, true);
   }
@@ -152,7 +153,7 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
 
   // Joints, equation (26).
   layout_.joint_row = builder_.num_rows();
-  for (const Joint& j : world.joints) {
+  for (const Joint& j : joints) {
     const Body& a = world.bodies[static_cast<size_t>(j.body_a)];
     const Vec3 qa = a.x + a.q * j.anchor_a;
     Vec3 qb = j.anchor_b;

@@ -42,9 +42,10 @@ struct PositionTargets {
 
 class PositionQp {
  public:
-  // Builds the QP at the bodies' current poses in `world`.
+  // Builds the QP at the bodies' current poses in `world`, with the rows of
+  // `joints` (the world's, or an island's: sim/islands.h).
   void build(const World& world, const PositionTargets& targets, std::span<const ClosePair> pairs,
-             bool elastic, qp::Problem& out);
+             std::span<const Joint> joints, bool elastic, qp::Problem& out);
 
   // Variable index of Δx of body b, or -1 if it has none: static, animated,
   // or constrained by nothing.

@@ -24,6 +24,31 @@ constexpr double kJointTolerance = 0.1;
 // The relative duality gap a stalled position QP may keep (stage_qp.h).
 constexpr double kStalledGap = 1e-6;
 
+// Every dynamic body of the world, in order.
+void all_dynamic(const World& world, std::vector<int>& out) {
+  out.clear();
+  for (size_t i = 0; i < world.bodies.size(); ++i) {
+    if (world.bodies[i].is_dynamic()) out.push_back(static_cast<int>(i));
+  }
+}
+
+// The poses of `bodies`, in their order.
+std::vector<Pose> current_poses(const World& world, std::span<const int> bodies) {
+  std::vector<Pose> p(bodies.size());
+  for (size_t k = 0; k < p.size(); ++k) p[k] = world.bodies[static_cast<size_t>(bodies[k])].pose();
+  return p;
+}
+
+void restore(World& world, std::span<const int> bodies, const std::vector<Pose>& p) {
+  for (size_t k = 0; k < p.size(); ++k) {
+    Body& b = world.bodies[static_cast<size_t>(bodies[k])];
+    b.x = p[k].position;
+    b.q = p[k].orientation;
+  }
+}
+
+}  // namespace
+
 // How far body b may still move: its displacement to the target, and the
 // sweep of its farthest point by the remaining rotation.
 BodyReach reach_of(const World& world, const Body& b, const Pose& target) {
@@ -48,30 +73,21 @@ double pair_reach(const BodyReach& a, const BodyReach& b, const Vec3& n) {
   return std::max(0.0, (a.shift - b.shift).dot(n)) + a.sweep + b.sweep;
 }
 
-std::vector<Pose> current_poses(const World& world) {
-  std::vector<Pose> p(world.bodies.size());
-  for (size_t i = 0; i < p.size(); ++i) p[i] = world.bodies[i].pose();
-  return p;
-}
-
-void restore(World& world, const std::vector<Pose>& p) {
-  for (size_t i = 0; i < p.size(); ++i) {
-    world.bodies[i].x = p[i].position;
-    world.bodies[i].q = p[i].orientation;
-  }
-}
-
-}  // namespace
-
 PositionUpdate::PositionUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
 
 PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver) : solver_(std::move(solver)) {}
 
 double PositionUpdate::objective(const World& world, const PositionTargets& targets) {
+  std::vector<int> all;
+  all_dynamic(world, all);
+  return objective(world, targets, all);
+}
+
+double PositionUpdate::objective(const World& world, const PositionTargets& targets, std::span<const int> bodies) {
   double total = 0.0;
-  for (size_t i = 0; i < world.bodies.size(); ++i) {
+  for (int body : bodies) {
+    const size_t i = static_cast<size_t>(body);
     const Body& b = world.bodies[i];
-    if (!b.is_dynamic()) continue;
     Vec3 dx, dr;
     target_perturbation(b.pose(), targets.pose[i], dx, dr);
     if (world.settings.solver.objective == PositionObjective::kDiameterWeighted) {
@@ -87,15 +103,16 @@ double PositionUpdate::objective(const World& world, const PositionTargets& targ
 int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& reach, double& max_excess) {
   const SolverSettings& s = world.settings.solver;
   poses_.resize(world.bodies.size());
+  for (int i : scope_) poses_[static_cast<size_t>(i)] = world.bodies[static_cast<size_t>(i)].pose();
   double max_reach = 0.0;  // bounds every pair's reach by twice itself
-  for (size_t i = 0; i < world.bodies.size(); ++i) {
-    poses_[i] = world.bodies[i].pose();
+  for (int body : bodies_) {
+    const size_t i = static_cast<size_t>(body);
     max_reach = std::max(max_reach, reach[i].shift.norm() + reach[i].sweep);
   }
 
   // Find current close pairs and add them to S (Table 1, first step).
   std::vector<char> seen(pairs_.size(), 0);
-  const auto& found = detector_.find_close_pairs(world, poses_, s.close_distance + 2.0 * max_reach);
+  const auto& found = detector_.find_close_pairs(world, poses_, s.close_distance + 2.0 * max_reach, scope_);
   for (const collision::ClosePair& cp : found) {
     const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
     auto it = index_.find(cp.parts);
@@ -134,7 +151,7 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
   }
   // A joint's common point that came apart (linearisation of (26)) counts
   // like an overlap: the loop goes on until it is closed.
-  for (const Joint& j : world.joints) {
+  for (const Joint& j : joints_) {
     double size = world.shape_of(world.bodies[static_cast<size_t>(j.body_a)]).diameter();
     if (j.body_b >= 0) size = std::min(size, world.shape_of(world.bodies[static_cast<size_t>(j.body_b)]).diameter());
     max_excess = std::max(max_excess, world.joint_gap(j).norm() - kJointTolerance * s.overlap_tolerance * size);
@@ -143,9 +160,9 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
 }
 
 void PositionUpdate::apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x) {
-  for (size_t i = 0; i < world.bodies.size(); ++i) {
+  for (int body : bodies_) {
+    const size_t i = static_cast<size_t>(body);
     Body& b = world.bodies[i];
-    if (!b.is_dynamic()) continue;
     const int v = qp_builder_.body_variable(static_cast<int>(i));
     if (v < 0) {
       // Unconstrained: the QP's optimum is the target, exactly.
@@ -177,16 +194,32 @@ struct PositionUpdate::Loop {
 };
 
 PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets) {
+  all_dynamic(world, all_bodies_);
+  return run(world, targets, all_bodies_, world.joints);
+}
+
+PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets, std::span<const int> bodies,
+                                        std::span<const Joint> joints) {
   const SolverSettings& s = world.settings.solver;
+  bodies_ = bodies;
+  joints_ = joints;
+  // The broad phase's bodies: the run's and, merged in order, those that cannot move.
+  scope_.clear();
+  size_t next = 0;
+  for (size_t i = 0; i < world.bodies.size(); ++i) {
+    const bool mine = next < bodies.size() && static_cast<size_t>(bodies[next]) == i;
+    if (mine) ++next;
+    if (mine || !world.bodies[i].is_dynamic()) scope_.push_back(static_cast<int>(i));
+  }
   pairs_.clear();
   index_.clear();
   Loop loop;
-  loop.reach.resize(world.bodies.size());
-  loop.best = current_poses(world);
+  loop.reach.assign(world.bodies.size(), BodyReach{});
+  loop.best = current_poses(world, bodies_);
   bool converged = false;
   for (int iteration = 0;; ++iteration) {
     const int added = find_pairs(world, targets, loop);
-    const double objective_now = objective(world, targets);
+    const double objective_now = objective(world, targets, bodies_);
     remember_best(world, objective_now, loop);
     if (iteration > 0 && has_converged(loop, added, objective_now, s.improvement_tolerance)) {
       converged = true;
@@ -194,7 +227,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     }
     if (loop.stats.iterations >= s.max_position_iterations) break;
 
-    qp_builder_.build(world, targets, pairs_, loop.elastic, problem_);
+    qp_builder_.build(world, targets, pairs_, joints_, loop.elastic, problem_);
     if (problem_.num_variables() == 0) {
       // Nothing constrains any body: every one goes to its target.
       apply_step(world, targets, Eigen::VectorXd());
@@ -214,16 +247,18 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
 }
 
 int PositionUpdate::find_pairs(const World& world, const PositionTargets& targets, Loop& loop) {
-  for (size_t i = 0; i < world.bodies.size(); ++i)
+  for (int body : bodies_) {
+    const size_t i = static_cast<size_t>(body);
     loop.reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
+  }
   return detect(world, loop.reach, loop.excess);
 }
 
-void PositionUpdate::remember_best(const World& world, double objective_now, Loop& loop) {
+void PositionUpdate::remember_best(const World& world, double objective_now, Loop& loop) const {
   const double positive_excess = std::max(0.0, loop.excess);
   if (positive_excess < loop.best_excess ||
       (positive_excess == loop.best_excess && objective_now < loop.best_objective)) {
-    loop.best = current_poses(world);
+    loop.best = current_poses(world, bodies_);
     loop.best_excess = positive_excess;
     loop.best_objective = objective_now;
   }
@@ -274,18 +309,18 @@ void PositionUpdate::take_step(World& world, const PositionTargets& targets, con
   qp_builder_.read_loads(result.y, pairs_);
   loop.last_result = result;
   loop.last_layout = qp_builder_.layout();
-  loop.history.push_back(current_poses(world));
+  loop.history.push_back(current_poses(world, bodies_));
   apply_step(world, targets, result.x);
   loop.objective_before_step = objective_now;
   loop.last_feasible = true;
 }
 
-bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loop) {
+bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loop) const {
   // Infeasible (or the solver gave up): roll back one iterate, keeping S and C.
   loop.last_feasible = false;
   if (result.status != qp::Status::PrimalInfeasible) ++loop.stats.warnings;
   if (!loop.history.empty()) {
-    restore(world, loop.history.back());
+    restore(world, bodies_, loop.history.back());
     loop.history.pop_back();
     ++loop.stats.rollbacks;
   } else if (!loop.elastic) {
@@ -304,7 +339,7 @@ PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& 
     stats.hit_iteration_cap = true;
     ++stats.warnings;
     if (loop.excess > 0.0 && loop.best_excess < loop.excess) {
-      restore(world, loop.best);
+      restore(world, bodies_, loop.best);
       find_pairs(world, targets, loop);
     }
   }
@@ -314,13 +349,18 @@ PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& 
     stats.critical_vertices += static_cast<int>(p.critical_a.size() + p.critical_b.size());
     stats.max_overlap = std::max(stats.max_overlap, -p.plane.distance);
   }
-  stats.objective = objective(world, targets);
+  stats.objective = objective(world, targets, bodies_);
   return stats;
 }
 
 const std::vector<collision::Contact>& PositionUpdate::find_current_contacts(const World& world) {
   pairs_.clear();
   index_.clear();
+  all_dynamic(world, all_bodies_);
+  bodies_ = all_bodies_;
+  joints_ = world.joints;
+  scope_.clear();  // all
+  for (size_t i = 0; i < world.bodies.size(); ++i) scope_.push_back(static_cast<int>(i));
   const std::vector<BodyReach> no_reach(world.bodies.size());
   double excess = 0.0;
   detect(world, no_reach, excess);
@@ -330,7 +370,7 @@ const std::vector<collision::Contact>& PositionUpdate::find_current_contacts(con
 const std::vector<collision::Contact>& PositionUpdate::find_contacts(const World& world) {
   contacts_.clear();
   poses_.resize(world.bodies.size());
-  for (size_t i = 0; i < world.bodies.size(); ++i) poses_[i] = world.bodies[i].pose();
+  for (int i : scope_) poses_[static_cast<size_t>(i)] = world.bodies[static_cast<size_t>(i)].pose();
   for (const ClosePair& pair : pairs_) {
     const collision::PartPair& pp = pair.parts;
     collision::find_contact_points(collision::place(world, poses_, pp.body_a, pp.part_a),

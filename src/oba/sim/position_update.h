@@ -35,6 +35,7 @@
 
 #include <map>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "oba/collision/close_pairs.h"
@@ -54,6 +55,13 @@ struct BodyReach {
   Vec3 shift = Vec3::Zero();  // translation to the target
   double sweep = 0.0;         // farthest point's travel under the remaining rotation
 };
+
+// The reach of body b towards `target` (none for a body that cannot move,
+// or without look-ahead).
+BodyReach reach_of(const World& world, const Body& b, const Pose& target);
+// How much closer two bodies of reach a and b may come across a separating
+// plane of normal n (from A to B).
+double pair_reach(const BodyReach& a, const BodyReach& b, const Vec3& n);
 
 struct PositionUpdateStats {
   int close_pairs = 0;
@@ -77,6 +85,11 @@ class PositionUpdate {
   // Moves the dynamic bodies of `world` from their current poses towards
   // `targets` (one pose per body; only dynamic bodies' are read).
   PositionUpdateStats run(World& world, const PositionTargets& targets);
+  // The same for one island (sim/islands.h): moves only its dynamic `bodies`
+  // (increasing), with the rows of its `joints`, against the bodies that
+  // cannot move; no other body's state is read, so islands may run at once.
+  PositionUpdateStats run(World& world, const PositionTargets& targets, std::span<const int> bodies,
+                          std::span<const Joint> joints);
 
   // Records every QP solved from now on into `log` (nullptr: none).
   void set_log(QpLog* log) { log_ = log; }
@@ -84,6 +97,9 @@ class PositionUpdate {
   // Forgets what the narrow phase remembers between frames (witness
   // simplices, separating axes), as a fresh simulation would have it.
   void reset_caches() { detector_ = collision::CollisionDetector(); }
+  // The narrow phase's per-pair caches, lent to and taken back from an
+  // island's update (CollisionDetector::lend_caches).
+  collision::CollisionDetector& detector() { return detector_; }
 
   // The close pairs S of the last run with their planes at the final positions.
   const std::vector<ClosePair>& close_pairs() const { return pairs_; }
@@ -97,6 +113,8 @@ class PositionUpdate {
 
   // The objective (5) or (6) of the bodies' current poses against `targets`.
   static double objective(const World& world, const PositionTargets& targets);
+  // The same over `bodies` only.
+  static double objective(const World& world, const PositionTargets& targets, std::span<const int> bodies);
 
  private:
   // Finds close pairs, recomputes every plane and grows C; returns the
@@ -109,7 +127,7 @@ class PositionUpdate {
   // Each body's reach towards its target, then detect: returns the critical vertices added.
   int find_pairs(const World& world, const PositionTargets& targets, Loop& loop);
   // Keeps the current iterate if it overlaps least so far.
-  static void remember_best(const World& world, double objective_now, Loop& loop);
+  void remember_best(const World& world, double objective_now, Loop& loop) const;
   // The stopping rule: feasible, no new critical vertex, no overlap, and the objective unchanged.
   static bool has_converged(const Loop& loop, int added, double objective_now, double improvement_tolerance);
   // The QP of problem_: from the last QP's active set, or by the stage-QP driver.
@@ -118,7 +136,7 @@ class PositionUpdate {
   void take_step(World& world, const PositionTargets& targets, const qp::Result& result, double objective_now,
                  Loop& loop);
   // After a failed QP: back one iterate, or on to the elastic QP; false when even that failed.
-  static bool roll_back(World& world, const qp::Result& result, Loop& loop);
+  bool roll_back(World& world, const qp::Result& result, Loop& loop) const;
   // After the loop: the best iterate if it stopped at its cap, and the statistics.
   PositionUpdateStats finish(World& world, const PositionTargets& targets, bool converged, Loop& loop);
 
@@ -131,7 +149,12 @@ class PositionUpdate {
   qp::Problem problem_;
   std::vector<ClosePair> pairs_;  // S, in order of discovery
   std::map<collision::PartPair, int> index_;  // S by parts
-  std::vector<Pose> poses_;
+  std::vector<Pose> poses_;  // per body; only those of scope_ (and of pairs_) are set
+  // The run's dynamic bodies, its joints and the bodies of its broad phase
+  // (those plus the ones that cannot move; empty: all).
+  std::span<const int> bodies_;
+  std::span<const Joint> joints_;
+  std::vector<int> scope_, all_bodies_;
   std::vector<collision::Contact> contacts_;
   QpLog* log_ = nullptr;
 };

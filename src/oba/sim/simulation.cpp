@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 #include <tuple>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "oba/sim/free_flight.h"
 
@@ -21,7 +25,42 @@ double body_energy(const World& w, const Body& b) {
   return b.is_dynamic() ? b.kinetic_energy() - b.mass * w.settings.gravity.dot(b.x) : 0.0;
 }
 
+// An animated body on its way: it wakes what it comes near and keeps it awake.
+bool animated_moving(const Body& b) {
+  return b.kind == BodyKind::kAnimated && (b.kinematic_v != Vec3::Zero() || b.kinematic_omega != Vec3::Zero());
+}
+
+int resolve_threads(int setting) {
+  if (setting > 0) return setting;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 }  // namespace
+
+struct Simulation::Worker {
+  explicit Worker(qp::Backend backend) : position(backend), momentum(backend), acceleration(backend) {}
+  PositionUpdate position;
+  MomentumUpdate momentum;
+  AccelerationUpdate acceleration;
+  PositionUpdateStats position_stats;
+  MomentumUpdateStats momentum_stats;
+  AccelerationUpdateStats joint_stats, acceleration_stats;
+  std::vector<collision::Contact> contacts;
+  int energy_limited = 0;
+};
+
+struct Simulation::Pool {
+  explicit Pool(int threads) : arena(threads) {}
+  tbb::task_arena arena;
+};
+
+Simulation::~Simulation() = default;
+
+void Simulation::reset_caches() {
+  position_.reset_caches();
+  retroactive_.reset();
+  links_ = collision::CollisionDetector();
+}
 
 Simulation::Simulation(World& world)
     : world_(world),
@@ -35,6 +74,11 @@ Simulation::Simulation(World& world)
   // frame of free fall (and slide a millimetre) before its contacts brace it.
   contacts_ = position_.find_current_contacts(world_);
   acceleration_.apply(world_, contacts_);
+  threads_ = resolve_threads(world_.settings.solver.threads);
+  if (threads_ > 1) pool_ = std::make_unique<Pool>(threads_);
+  awake_.resize(world_.bodies.size());
+  for (size_t i = 0; i < world_.bodies.size(); ++i) awake_[i] = world_.bodies[i].is_dynamic() ? 1 : 0;
+  calm_.assign(world_.bodies.size(), 0);
 }
 
 void Simulation::set_qp_log(QpLog* log) {
@@ -43,6 +87,31 @@ void Simulation::set_qp_log(QpLog* log) {
   retroactive_.set_log(log);
   momentum_.set_log(log);
   acceleration_.set_log(log);
+  for (auto* list : {&workers_, &spare_}) {
+    for (const std::unique_ptr<Worker>& w : *list) {
+      w->position.set_log(log);
+      w->momentum.set_log(log);
+      w->acceleration.set_log(log);
+    }
+  }
+}
+
+void Simulation::for_islands(std::span<const int> which, const std::function<void(int)>& fn) {
+  // A QP log records in island order: with one, the islands run in turn.
+  if (pool_ == nullptr || log_ != nullptr || which.size() < 2) {
+    for (int k : which) fn(k);
+    return;
+  }
+  // One task per island: each writes only its own bodies and worker, so
+  // the order the threads take them in changes nothing.
+  pool_->arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, which.size(), 1),
+        [&](const tbb::blocked_range<size_t>& r) {
+          for (size_t i = r.begin(); i != r.end(); ++i) fn(which[i]);
+        },
+        tbb::simple_partitioner());
+  });
 }
 
 void Simulation::apply_scripted_events() {
@@ -54,6 +123,9 @@ void Simulation::apply_scripted_events() {
       const double r = away.norm();
       if (r >= e.radius || r == 0.0) continue;
       b.p += e.impulse * (1.0 - r / e.radius) * away / r;
+      const size_t i = static_cast<size_t>(&b - world_.bodies.data());
+      awake_[i] = 1;  // a blast wakes what it hits, and build_islands its island
+      calm_[i] = 0;
     }
   }
 }
@@ -69,15 +141,15 @@ void Simulation::move_animated_bodies(double time) {
   }
 }
 
-AccelerationUpdateStats Simulation::correct_jointed_velocities(double dt) {
+AccelerationUpdateStats Simulation::correct_jointed_velocities(Worker& w, const Island& island, double dt) {
   const std::vector<std::pair<Vec3, Vec3>>& before = accelerations_before_;
   // The accelerations of the linked bodies at the new positions, from the
   // joint rows alone (the contacts are braced by the momentum update next).
-  const AccelerationUpdateStats joint_stats = acceleration_.apply(world_, {});
-  for (size_t i = 0; i < world_.bodies.size(); ++i) {
+  const AccelerationUpdateStats joint_stats = w.acceleration.apply(world_, {}, island.joints, island.bodies);
+  for (int body : island.bodies) {
+    const size_t i = static_cast<size_t>(body);
     Body& b = world_.bodies[i];
-    if (!b.is_dynamic()) continue;
-    if (acceleration_.in_last_qp(static_cast<int>(i))) {
+    if (w.acceleration.in_last_qp(body)) {
       // v⁻ = v + ½ (a_old + a_new) Δt instead of v + a_old Δt.
       b.p += 0.5 * dt * b.mass * (b.a - before[i].first);
       b.l += 0.5 * dt * (b.inertia_world() * (b.alpha - before[i].second));
@@ -88,30 +160,15 @@ AccelerationUpdateStats Simulation::correct_jointed_velocities(double dt) {
   return joint_stats;
 }
 
-int Simulation::group_of(int body) {
-  int root = body;
-  while (group_[static_cast<size_t>(root)] != root) root = group_[static_cast<size_t>(root)];
-  while (group_[static_cast<size_t>(body)] != root) {
-    const int next = group_[static_cast<size_t>(body)];
-    group_[static_cast<size_t>(body)] = root;
-    body = next;
-  }
-  return root;
-}
-
-int Simulation::limit_group_energy() {
-  const size_t n = world_.bodies.size();
-  group_.resize(n);
-  for (size_t i = 0; i < n; ++i) group_[i] = static_cast<int>(i);
+int Simulation::limit_group_energy(const Worker& w, const Island& island) {
   // Linked only through dynamic bodies: a floor does not join the bodies on
   // it. A group touching an animated body is exempt, since the animator's
-  // path may do work on it.
-  exempt_.assign(n, 0);
-  linked_.assign(n, 0);
+  // path may do work on it. The per-body arrays were reset for the frame;
+  // an island writes only its own bodies' entries.
   auto link = [&](int a, int b) {
     const bool da = a >= 0 && world_.bodies[static_cast<size_t>(a)].is_dynamic();
     const bool db = b >= 0 && world_.bodies[static_cast<size_t>(b)].is_dynamic();
-    if (da && db) group_[static_cast<size_t>(group_of(a))] = group_of(b);
+    if (da && db) energy_groups_.link(a, b);
     for (auto [self, other, dynamic] : {std::tuple{a, b, da}, std::tuple{b, a, db}}) {
       if (!dynamic) continue;
       linked_[static_cast<size_t>(self)] = 1;
@@ -122,15 +179,16 @@ int Simulation::limit_group_energy() {
   };
   // The position update moved the bodies of its close pairs, touching or not
   // at the end; the impulses and forces act through the contacts.
-  for (const ClosePair& p : position_.close_pairs()) link(p.parts.body_a, p.parts.body_b);
-  for (const collision::Contact& c : contacts_) link(c.body_a, c.body_b);
-  for (const Joint& j : world_.joints) link(j.body_a, j.body_b);
+  for (const ClosePair& p : w.position.close_pairs()) link(p.parts.body_a, p.parts.body_b);
+  for (const collision::Contact& c : w.contacts) link(c.body_a, c.body_b);
+  for (const Joint& j : island.joints) link(j.body_a, j.body_b);
 
   // Per group: energy at the start, now, and kinetic energy now.
-  group_energy_.assign(n, {0.0, 0.0, 0.0});
-  for (size_t i = 0; i < n; ++i) {
+  for (int i : island.bodies) group_energy_[static_cast<size_t>(i)] = {0.0, 0.0, 0.0};
+  for (int body : island.bodies) {
+    const size_t i = static_cast<size_t>(body);
     if (!linked_[i]) continue;
-    const size_t g = static_cast<size_t>(group_of(static_cast<int>(i)));
+    const size_t g = static_cast<size_t>(energy_groups_.root(body));
     if (exempt_[i]) exempt_[g] = 1;
     const Body& b = world_.bodies[i];
     group_energy_[g][0] += energy_before_[i];
@@ -138,9 +196,10 @@ int Simulation::limit_group_energy() {
     group_energy_[g][2] += b.kinetic_energy();
   }
   int scaled = 0;
-  for (size_t i = 0; i < n; ++i) {
+  for (int body : island.bodies) {
+    const size_t i = static_cast<size_t>(body);
     if (!linked_[i]) continue;
-    const size_t g = static_cast<size_t>(group_of(static_cast<int>(i)));
+    const size_t g = static_cast<size_t>(energy_groups_.root(body));
     const auto [before, now, kinetic] = group_energy_[g];
     if (exempt_[g] || now <= before || kinetic <= 0.0) continue;
     // ½ s² Σ m v² loses exactly the excess (all of the kinetic energy when
@@ -155,27 +214,230 @@ int Simulation::limit_group_energy() {
   return scaled;
 }
 
+void Simulation::build_islands() {
+  const size_t n = world_.bodies.size();
+  const SolverSettings& s = world_.settings.solver;
+  poses_.resize(n);
+  reach_.assign(n, BodyReach{});
+  moving_.assign(n, 0);
+  double max_reach = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const Body& b = world_.bodies[i];
+    poses_[i] = b.pose();
+    if (awake_[i]) reach_[i] = reach_of(world_, b, targets_.pose[i]);
+    max_reach = std::max(max_reach, reach_[i].shift.norm() + reach_[i].sweep);
+    moving_[i] = (awake_[i] || animated_moving(b)) ? 1 : 0;
+  }
+  groups_.reset(n);
+  wake_.assign(n, 0);
+  near_animated_.assign(n, 0);
+  auto link = [&](int a, int b) {
+    const bool da = a >= 0 && world_.bodies[static_cast<size_t>(a)].is_dynamic();
+    const bool db = b >= 0 && world_.bodies[static_cast<size_t>(b)].is_dynamic();
+    if (da && db) {
+      groups_.link(a, b);
+    } else if (da != db) {
+      // A moving animated body wakes the body it comes near and keeps it awake.
+      const int self = da ? a : b, other = da ? b : a;
+      if (other >= 0 && animated_moving(world_.bodies[static_cast<size_t>(other)])) {
+        wake_[static_cast<size_t>(self)] = 1;
+        near_animated_[static_cast<size_t>(self)] = 1;
+      }
+    }
+  };
+  // Close with the look-ahead of the position update: the pairs it would
+  // find in its first detection. Two bodies at rest skip the narrow phase;
+  // their contacts of the last frame link them.
+  for (const collision::ClosePair& cp : links_.find_close_pairs(world_, poses_, s.close_distance + 2.0 * max_reach, {}, moving_)) {
+    const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
+    if (cp.plane.distance < s.close_distance + pair_reach(reach_[a], reach_[b], cp.plane.n)) link(cp.parts.body_a, cp.parts.body_b);
+  }
+  for (const collision::Contact& c : contacts_) link(c.body_a, c.body_b);
+  for (const Joint& j : world_.joints) link(j.body_a, j.body_b);
+
+  // A group with an awake body is awake as a whole.
+  island_awake_.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (awake_[i] || wake_[i]) island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))] = 1;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!world_.bodies[i].is_dynamic() || awake_[i] || !island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))]) continue;
+    awake_[i] = 1;
+    calm_[i] = 0;
+  }
+  collect_islands(world_, groups_, awake_, islands_);
+  owner_.assign(n, -1);
+  for (size_t i = 0; i < n; ++i) {
+    if (world_.bodies[i].is_dynamic()) owner_[i] = -2;
+  }
+  for (size_t k = 0; k < islands_.size(); ++k) {
+    for (int b : islands_[k].bodies) owner_[static_cast<size_t>(b)] = static_cast<int>(k);
+  }
+}
+
+std::unique_ptr<Simulation::Worker> Simulation::take_worker() {
+  if (spare_.empty()) {
+    auto w = std::make_unique<Worker>(qp::parse_backend(world_.settings.solver.qp_backend));
+    w->position.set_log(log_);
+    w->momentum.set_log(log_);
+    w->acceleration.set_log(log_);
+    return w;
+  }
+  std::unique_ptr<Worker> w = std::move(spare_.back());
+  spare_.pop_back();
+  return w;
+}
+
+void Simulation::solve_positions(std::span<const int> which, FrameStats& stats) {
+  while (workers_.size() < islands_.size()) workers_.push_back(take_worker());
+  // The islands' caches come from the store, by pair (close_pairs.h), and go back after.
+  old_owner_.assign(owner_.size(), -2);
+  for (size_t i = 0; i < owner_.size(); ++i) {
+    if (owner_[i] == -1) old_owner_[i] = -1;
+  }
+  for (int k : which) {
+    for (int b : islands_[static_cast<size_t>(k)].bodies) old_owner_[static_cast<size_t>(b)] = k;
+  }
+  lend_to_.resize(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) lend_to_[k] = &workers_[k]->position.detector();
+  position_.detector().lend_caches(old_owner_, lend_to_);
+  for_islands(which, [&](int k) {
+    const Island& island = islands_[static_cast<size_t>(k)];
+    Worker& w = *workers_[static_cast<size_t>(k)];
+    w.position_stats = w.position.run(world_, targets_, island.bodies, island.joints);
+  });
+  for (int k : which) {
+    const PositionUpdateStats& p = workers_[static_cast<size_t>(k)]->position_stats;
+    position_.detector().take_caches(workers_[static_cast<size_t>(k)]->position.detector());
+    stats.qps += p.qps;
+    stats.rollbacks += p.rollbacks;
+    stats.warnings += p.warnings;
+    stats.position_iterations = std::max(stats.position_iterations, p.iterations);
+  }
+}
+
+const std::vector<int>& Simulation::merge_islands() {
+  const size_t n = world_.bodies.size();
+  dirty_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    poses_[i] = world_.bodies[i].pose();
+    moving_[i] = awake_[i];
+  }
+  // Two bodies of different islands (or one asleep) closer than the close
+  // distance: their islands did not see each other.
+  bool merged = false;
+  for (const collision::ClosePair& cp : links_.find_close_pairs(world_, poses_, world_.settings.solver.close_distance, {}, moving_)) {
+    const int a = cp.parts.body_a, b = cp.parts.body_b;
+    const int oa = owner_[static_cast<size_t>(a)], ob = owner_[static_cast<size_t>(b)];
+    if (oa == -1 || ob == -1 || oa == ob) continue;
+    groups_.link(a, b);
+    merged = true;
+  }
+  if (!merged) return dirty_;
+  island_awake_.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (awake_[i]) island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))] = 1;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!world_.bodies[i].is_dynamic() || awake_[i] || !island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))]) continue;
+    awake_[i] = 1;
+    calm_[i] = 0;
+  }
+  // The new islands: one that is an old island unchanged keeps its worker
+  // and its result; the others start again from the frame's start poses.
+  const std::vector<int> before = owner_;
+  std::vector<size_t> old_size(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) old_size[k] = islands_[k].bodies.size();
+  collect_islands(world_, groups_, awake_, islands_);
+  std::vector<std::unique_ptr<Worker>> old = std::move(workers_);
+  workers_.clear();
+  workers_.resize(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) {
+    const std::vector<int>& bodies = islands_[k].bodies;
+    const int j = before[static_cast<size_t>(bodies.front())];
+    const bool same = j >= 0 && old_size[static_cast<size_t>(j)] == bodies.size() &&
+                      std::all_of(bodies.begin(), bodies.end(), [&](int b) { return before[static_cast<size_t>(b)] == j; });
+    if (same) {
+      workers_[k] = std::move(old[static_cast<size_t>(j)]);
+    } else {
+      dirty_.push_back(static_cast<int>(k));
+    }
+  }
+  for (std::unique_ptr<Worker>& w : old) {
+    if (w != nullptr) spare_.push_back(std::move(w));
+  }
+  for (int k : dirty_) {
+    workers_[static_cast<size_t>(k)] = take_worker();
+    for (int b : islands_[static_cast<size_t>(k)].bodies) {
+      Body& body = world_.bodies[static_cast<size_t>(b)];
+      body.x = start_poses_[static_cast<size_t>(b)].position;
+      body.q = start_poses_[static_cast<size_t>(b)].orientation;
+    }
+  }
+  for (size_t k = 0; k < islands_.size(); ++k) {
+    for (int b : islands_[k].bodies) owner_[static_cast<size_t>(b)] = static_cast<int>(k);
+  }
+  return dirty_;
+}
+
+void Simulation::respond(int k, double dt) {
+  const Island& island = islands_[static_cast<size_t>(k)];
+  Worker& w = *workers_[static_cast<size_t>(k)];
+  w.contacts = w.position.find_contacts(world_);
+  // The joint correction's QP counts with the acceleration stage's.
+  w.joint_stats = island.joints.empty() ? AccelerationUpdateStats{} : correct_jointed_velocities(w, island, dt);
+  // Apply impulses, then calculate new body accelerations.
+  w.momentum_stats = w.momentum.apply(world_, w.contacts, island.joints);
+  w.energy_limited = limit_group_energy(w, island);
+  w.acceleration_stats = w.acceleration.apply(world_, w.contacts, island.joints, island.bodies);
+}
+
+void Simulation::update_sleep() {
+  const SolverSettings& s = world_.settings.solver;
+  // The hybrid's retroactive detection moves every body itself: no sleep there.
+  const bool can_sleep = s.sleep.enabled && s.hybrid_max_collisions == 0;
+  for (const Island& island : islands_) {
+    bool asleep = can_sleep;
+    for (int body : island.bodies) {
+      const size_t i = static_cast<size_t>(body);
+      const Body& b = world_.bodies[i];
+      const bool calm = b.velocity().norm() < s.sleep.linear_speed && b.angular_velocity().norm() < s.sleep.angular_speed;
+      calm_[i] = calm ? calm_[i] + 1 : 0;
+      asleep = asleep && calm_[i] >= s.sleep.frames && !near_animated_[i];
+    }
+    if (!asleep) continue;
+    for (int body : island.bodies) {
+      Body& b = world_.bodies[static_cast<size_t>(body)];
+      awake_[static_cast<size_t>(body)] = 0;
+      b.p = Vec3::Zero();
+      b.l = Vec3::Zero();
+    }
+  }
+}
+
 FrameStats Simulation::step() {
   const Clock::time_point start = Clock::now();
   const double dt = world_.settings.frame_time;
+  const size_t n = world_.bodies.size();
   FrameStats stats;
   if (log_ != nullptr) log_->frame = world_.frame + 1;
   apply_scripted_events();
 
-  // Targets: where free flight takes each dynamic body (section 3.1), or,
-  // in the hybrid, where retroactive detection does (section 3.5); the
+  // Targets: where free flight takes each awake dynamic body (section 3.1),
+  // or, in the hybrid, where retroactive detection does (section 3.5); the
   // momenta at the end of that flight are the velocities before impulses.
+  // A sleeping body's target is where it is.
   const Clock::time_point position_start = Clock::now();
   const bool hybrid = world_.settings.solver.hybrid_max_collisions > 0;
-  targets_.pose.resize(world_.bodies.size());
-  accelerations_before_.resize(world_.bodies.size());
-  energy_before_.resize(world_.bodies.size());
-  for (size_t i = 0; i < world_.bodies.size(); ++i) {
+  targets_.pose.resize(n);
+  accelerations_before_.resize(n);
+  energy_before_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
     Body& b = world_.bodies[i];
     energy_before_[i] = body_energy(world_, b);
     targets_.pose[i] = b.pose();
     accelerations_before_[i] = {b.a, b.alpha};
-    if (!b.is_dynamic() || hybrid) continue;
+    if (!b.is_dynamic() || hybrid || !awake_[i]) continue;
     targets_.pose[i] = free_flight_target(b, dt);
     const Mat3 inertia = b.inertia_world();
     b.p += b.mass * dt * b.a;
@@ -190,35 +452,69 @@ FrameStats Simulation::step() {
   }
   move_animated_bodies(world_.time + dt);
 
-  // Update positions and find contact points.
-  const PositionUpdateStats position = position_.run(world_, targets_);
-  contacts_ = position_.find_contacts(world_);
+  // Update positions and find contact points, island by island; islands
+  // that came near each other are merged and solved again.
+  build_islands();
+  start_poses_.resize(n);
+  for (size_t i = 0; i < n; ++i) start_poses_[i] = world_.bodies[i].pose();
+  all_islands_.resize(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) all_islands_[k] = static_cast<int>(k);
+  solve_positions(all_islands_, stats);
+  for (;;) {
+    const std::vector<int>& again = merge_islands();
+    if (again.empty()) break;
+    solve_positions(again, stats);
+  }
   stats.position_seconds = seconds_since(position_start) - stats.rd_seconds;
 
-  // The joint correction's QP counts with the acceleration stage's.
-  const AccelerationUpdateStats joint = world_.joints.empty() ? AccelerationUpdateStats{}
-                                                              : correct_jointed_velocities(dt);
+  // Apply impulses and calculate new body accelerations, island by island.
+  energy_groups_.reset(n);
+  exempt_.assign(n, 0);
+  linked_.assign(n, 0);
+  group_energy_.resize(n);
+  all_islands_.resize(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) all_islands_[k] = static_cast<int>(k);
+  for_islands(all_islands_, [&](int k) { respond(k, dt); });
 
-  // Apply impulses, then calculate new body accelerations.
-  const MomentumUpdateStats momentum = momentum_.apply(world_, contacts_);
-  last_momentum_ = momentum;
-  stats.energy_limited = limit_group_energy();
-  const AccelerationUpdateStats acceleration = acceleration_.apply(world_, contacts_);
+  // The contacts: the islands' in island order, then those the sleeping
+  // bodies had when they fell asleep.
+  previous_contacts_.swap(contacts_);
+  contacts_.clear();
+  last_momentum_ = MomentumUpdateStats{};
+  for (size_t k = 0; k < islands_.size(); ++k) {
+    const Worker& w = *workers_[k];
+    contacts_.insert(contacts_.end(), w.contacts.begin(), w.contacts.end());
+    const MomentumUpdateStats& m = w.momentum_stats;
+    last_momentum_.collisions += m.collisions;
+    last_momentum_.qps += m.qps;
+    last_momentum_.warnings += m.warnings;
+    last_momentum_.energy_limited += m.energy_limited;
+    last_momentum_.kinetic_before += m.kinetic_before;
+    last_momentum_.kinetic_after += m.kinetic_after;
+    last_momentum_.seconds += m.seconds;
+    stats.close_pairs += w.position_stats.close_pairs;
+    stats.critical_vertices += w.position_stats.critical_vertices;
+    stats.qps += m.qps + w.joint_stats.qps + w.acceleration_stats.qps;
+    stats.warnings += m.warnings + w.joint_stats.warnings + w.acceleration_stats.warnings;
+    stats.acceleration_seconds += w.joint_stats.seconds + w.acceleration_stats.seconds;
+    stats.energy_limited += w.energy_limited;
+  }
+  for (const collision::Contact& c : previous_contacts_) {
+    const bool sleeping = (c.body_a >= 0 && owner_[static_cast<size_t>(c.body_a)] == -2) ||
+                          (c.body_b >= 0 && owner_[static_cast<size_t>(c.body_b)] == -2);
+    if (sleeping) contacts_.push_back(c);
+  }
+  update_sleep();
 
   world_.frame += 1;
   world_.time = world_.frame * dt;  // no drift from summing Δt
   stats.frame = world_.frame;
   stats.time = world_.time;
-  stats.close_pairs = position.close_pairs;
-  stats.critical_vertices = position.critical_vertices;
-  stats.collisions = momentum.collisions;
+  stats.collisions = last_momentum_.collisions;
   stats.contacts = static_cast<int>(contacts_.size());
-  stats.qps += position.qps + momentum.qps + joint.qps + acceleration.qps;
-  stats.rollbacks = position.rollbacks;
-  stats.position_iterations = position.iterations;
-  stats.momentum_seconds = momentum.seconds;
-  stats.acceleration_seconds = joint.seconds + acceleration.seconds;
-  stats.warnings += position.warnings + momentum.warnings + joint.warnings + acceleration.warnings;
+  stats.momentum_seconds = last_momentum_.seconds;
+  stats.islands = static_cast<int>(islands_.size());
+  for (size_t i = 0; i < n; ++i) stats.awake_bodies += awake_[i];
   stats.kinetic_energy = world_.kinetic_energy();
   stats.potential_energy = world_.potential_energy();
   stats.seconds = seconds_since(start);

@@ -8,13 +8,23 @@
 // `Simulation::step` advances the world by one frame time Δt. Each stage is
 // timed separately into FrameStats. How velocities, accelerations and targets
 // connect from one frame to the next is in docs/contact-response.md.
+//
+// The stages run per island (islands.h), on as many threads as
+// SolverSettings::threads, each island with its own stage objects; islands
+// whose bodies came within reach of each other during the position loop are
+// merged and solved again from the frame's start poses; islands at rest
+// sleep (docs/frame-loop.md).
 #pragma once
 
 #include <array>
+#include <functional>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "oba/sim/acceleration_update.h"
 #include "oba/sim/frame_stats.h"
+#include "oba/sim/islands.h"
 #include "oba/sim/momentum_update.h"
 #include "oba/sim/position_update.h"
 #include "oba/sim/retroactive_detection.h"
@@ -27,13 +37,18 @@ class Simulation {
   // The world must outlive the simulation. The accelerations at the start
   // come from the acceleration QP on the contacts at the start.
   explicit Simulation(World& world);
+  ~Simulation();
 
   FrameStats step();
+
+  // Whether dynamic body b is asleep (docs/frame-loop.md: sleeping).
+  bool asleep(int body) const { return awake_[static_cast<size_t>(body)] == 0 && world_.bodies[static_cast<size_t>(body)].is_dynamic(); }
+  // The threads that solve the islands (SolverSettings::threads, 0 resolved to the cores).
+  int threads() const { return threads_; }
 
   const World& world() const { return world_; }
   // The contact points of the last frame, at its final positions.
   const std::vector<collision::Contact>& contacts() const { return contacts_; }
-  const PositionUpdate& position_update() const { return position_; }
   // The hybrid's retroactive detection (section 3.5); its collisions are
   // those of the last frame (none when c_max = 0).
   const RetroactiveDetection& retroactive_detection() const { return retroactive_; }
@@ -47,25 +62,43 @@ class Simulation {
   // Drops every cache that carries over between frames, so that the next
   // frame computes what a simulation started from the current world would
   // (what a resumed run does).
-  void reset_caches() {
-    position_.reset_caches();
-    retroactive_.reset();
-  }
+  void reset_caches();
 
  private:
+  struct Worker;  // the stage objects and results of one island
+  struct Pool;    // the threads
+
   void apply_scripted_events();
   void move_animated_bodies(double time);
   // Velocity Verlet for bodies linked by joints: their velocities before the
   // impulses take the mean of the accelerations at the old and the new
   // positions (docs/contact-response.md: the pendulum's energy).
   // Returns the statistics of its acceleration QP.
-  AccelerationUpdateStats correct_jointed_velocities(double dt);
-  // Takes from each group of bodies linked by close pairs, contacts or joints the energy
+  AccelerationUpdateStats correct_jointed_velocities(Worker& w, const Island& island, double dt);
+  // Takes from each group of bodies of the island linked by close pairs, contacts or joints the energy
   // that the frame gave it beyond its energy at the frame's start, by
   // scaling the group's velocities (docs/contact-response.md: the energy
   // guard). Returns the number of groups scaled.
-  int limit_group_energy();
-  int group_of(int body);
+  int limit_group_energy(const Worker& w, const Island& island);
+
+  // The islands of the awake bodies at the frame's start (after the
+  // animated bodies moved): sleeping islands within reach of an awake or a
+  // moving animated body, or linked to one, wake.
+  void build_islands();
+  // The position update of the islands `which`, each from the frame's start poses.
+  void solve_positions(std::span<const int> which, FrameStats& stats);
+  // Merges the islands (and wakes the sleeping ones) that came closer than
+  // the close distance during the position updates; returns the islands to
+  // solve again (none: the positions are final).
+  const std::vector<int>& merge_islands();
+  // The momentum and acceleration stages of island k.
+  void respond(int k, double dt);
+  // Puts to sleep the islands that stayed at rest long enough.
+  void update_sleep();
+  // A worker from the spares, or a new one.
+  std::unique_ptr<Worker> take_worker();
+  // Runs fn(k) for each k of `which`, on the threads (in order on one).
+  void for_islands(std::span<const int> which, const std::function<void(int)>& fn);
 
   World& world_;
   PositionUpdate position_;
@@ -75,12 +108,29 @@ class Simulation {
   PositionTargets targets_;
   std::vector<std::pair<Vec3, Vec3>> accelerations_before_;  // per body: a, α at the frame's start
   std::vector<double> energy_before_;  // per body: kinetic plus potential energy at the frame's start
-  std::vector<int> group_;             // union-find forest of the groups linked by contacts and joints
+  BodyGroups energy_groups_;           // the groups of limit_group_energy
   std::vector<char> exempt_, linked_;  // per body (per root: per group) for limit_group_energy
   std::vector<std::array<double, 3>> group_energy_;
   std::vector<collision::Contact> contacts_;
   MomentumUpdateStats last_momentum_;
   QpLog* log_ = nullptr;
+
+  // Islands (islands.h) and sleeping.
+  int threads_ = 1;
+  std::unique_ptr<Pool> pool_;
+  std::vector<std::unique_ptr<Worker>> workers_, spare_;  // workers_[k] solves islands_[k]
+  std::vector<Island> islands_;
+  BodyGroups groups_;
+  collision::CollisionDetector links_;  // the island links and merges (its own caches)
+  std::vector<char> awake_;             // per body: dynamic and not asleep
+  std::vector<char> moving_, wake_, near_animated_, island_awake_, animated_near_;
+  std::vector<int> calm_;               // per body: frames in a row below the sleep speeds
+  std::vector<int> owner_, old_owner_;  // per body: its island, -1 cannot move, -2 asleep
+  std::vector<int> all_islands_, dirty_;
+  std::vector<Pose> poses_, start_poses_;
+  std::vector<BodyReach> reach_;
+  std::vector<collision::CollisionDetector*> lend_to_;
+  std::vector<collision::Contact> previous_contacts_;
 };
 
 }  // namespace oba

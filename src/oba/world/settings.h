@@ -13,6 +13,17 @@ enum class PositionObjective {
   kMassWeighted,      // equation (6): m |ΔΔx|² + ΔΔrᵀ I ΔΔr
 };
 
+// When an island of bodies goes to sleep (docs/simulation.md: islands and
+// sleeping): all its bodies below both speeds for `frames` frames in a row.
+// Asleep, it is not simulated: poses frozen, velocities zero, until an
+// awake, animated or blasted body comes within reach or a joint partner moves.
+struct SleepSettings {
+  bool enabled = true;
+  double linear_speed = 0.01;   // m/s
+  double angular_speed = 0.05;  // rad/s
+  int frames = 30;              // one second at the default frame time
+};
+
 struct SolverSettings {
   PositionObjective objective = PositionObjective::kDiameterWeighted;
   // Two convex parts closer than this (m) form a close pair (section 3.1.1).
@@ -61,6 +72,10 @@ struct SolverSettings {
   double hybrid_min_velocity = 0.0;
   // The QP backend of every stage: "oba" (the interior-point solver) or "clp".
   std::string qp_backend = "oba";
+  SleepSettings sleep;
+  // Threads that solve the islands of a frame at once; 0: all cores. The
+  // results do not depend on it.
+  int threads = 0;
 };
 
 struct SimulationSettings {
