@@ -310,4 +310,42 @@ function efficiency() {
     gravity: [0, 0, -10], frame_time: FRAME, frames: 300, materials: [wood], shapes, bodies });
 }
 
+// Piles: small piles of 10 mixed bodies (cubes, slabs, hexagonal and triangular prisms) on
+// one floor, 4 m apart on a grid, each stacked with 2 cm gaps so that it
+// settles within two seconds: the benchmark of islands and sleeping
+// (docs/frame-loop.md). One pile alone is its counterpart.
+function piles(name, nx, ny) {
+  const shapes = [
+    { name: "cube", type: "box", half_extents: [0.2, 0.2, 0.2] },
+    { name: "slab", type: "box", half_extents: [0.35, 0.15, 0.08] },
+    { name: "wedge", type: "prism", sides: 3, radius: 0.22, half_height: 0.1 },
+    { name: "prism", type: "prism", sides: 6, radius: 0.2, half_height: 0.12 },
+    { name: "floor", type: "box", half_extents: [2 * nx + 1, 2 * ny + 1, 0.25] }];
+  const bodies = [staticBox("floor", "floor", [0, 0, -0.25])];
+  // One pile, 2 cm between layers: four cubes, two slabs across them, then
+  // a hexagonal prism, a cube, a triangular prism and a hexagonal prism.
+  const layout = [["cube", -0.21, -0.21, 0.21], ["cube", 0.21, -0.21, 0.21], ["cube", -0.21, 0.21, 0.21],
+                  ["cube", 0.21, 0.21, 0.21], ["slab", 0.0, -0.21, 0.5], ["slab", 0.0, 0.21, 0.5],
+                  ["prism", 0.0, 0.0, 0.72], ["cube", 0.0, 0.0, 1.06], ["wedge", 0.0, 0.0, 1.38],
+                  ["prism", 0.0, 0.0, 1.62]];
+  for (let py = 0; py < ny; ++py) {
+    for (let px = 0; px < nx; ++px) {
+      const pile = py * nx + px, cx = 4 * (px - (nx - 1) / 2), cy = 4 * (py - (ny - 1) / 2);
+      layout.forEach(([shape, x, y, z], k) => {
+        bodies.push({ name: `pile${pile}_${k}`, shape, material: "wood", position: vec([cx + x, cy + y, z + 0.03]),
+                      orientation: { axis: [0, 0, 1], degrees: ((k * 17 + pile * 7) % 7) - 3 },
+                      color: palette[(pile + k) % palette.length] });
+      });
+    }
+  }
+  const count = nx * ny;
+  write(name, {
+    name,
+    description: count === 1
+      ? "One pile of the Many-piles scene alone: 10 mixed wooden bodies (cubes, slabs, hexagonal and triangular prisms) stacked 2 cm apart on a floor, where they settle and sleep."
+      : `${count} separate piles of 10 mixed wooden bodies (cubes, slabs, hexagonal and triangular prisms), 4 m apart on a ${nx} x ${ny} grid on one floor: each pile is an island of its own, solved apart (in parallel) and put to sleep once at rest.`,
+    gravity: [0, 0, -10], frame_time: FRAME, frames: 150, materials: [wood], shapes, bodies });
+}
+
 cubejam(); wall(); jacks(); pendulum(); hybrid(); hourglass(); robot(); efficiency();
+piles("many-piles", 5, 4); piles("one-pile", 1, 1);
