@@ -10,11 +10,12 @@ oba_add_test(sim_tests
     qp_log_test.cpp
     hybrid_test.cpp
     pendulum_test.cpp
-  LIBS oba_sim)
+    islands_test.cpp
+  LIBS oba_sim oba_scene)
 
 # Minutes-long runs (CTest label "long"): the issue's 50 piles of 20 to 100
-# bodies, and the paper's Stack at rest.
+# bodies, the paper's Stack at rest, and threads on Cubejam and Many-piles.
 oba_add_test(sim_long_tests
-  SOURCES random_piles_long_test.cpp stack_long_test.cpp
+  SOURCES random_piles_long_test.cpp stack_long_test.cpp threads_long_test.cpp
   LIBS oba_sim oba_scene
   LABELS long)

@@ -6,6 +6,7 @@
 #include <thread>
 #include <tuple>
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -50,7 +51,11 @@ struct Simulation::Worker {
 };
 
 struct Simulation::Pool {
-  explicit Pool(int threads) : arena(threads) {}
+  // TBB allows as many threads as cores unless told otherwise: asked for
+  // more, a run gets them (the results do not change either way).
+  explicit Pool(int threads)
+      : limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads)), arena(threads) {}
+  tbb::global_control limit;
   tbb::task_arena arena;
 };
 

@@ -1,0 +1,223 @@
+// Islands, sleeping and threads (docs/frame-loop.md): piles far apart are
+// solved as if alone, a body thrown between piles joins them without
+// overlap, a stack at rest sleeps frozen until a falling cube wakes it, and
+// the thread count changes nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "oba/collision/close_pairs.h"
+#include "oba/scene/scene_loader.h"
+#include "oba/sim/islands.h"
+#include "oba/sim/simulation.h"
+#include "test_world.h"
+
+namespace oba {
+namespace {
+
+World floor_world() {
+  World w = test::empty_world();
+  const int i = test::add_box(w, Vec3(20, 20, 0.5), Vec3(0, 0, -0.5));
+  w.bodies[static_cast<size_t>(i)].kind = BodyKind::kStatic;
+  w.bodies[static_cast<size_t>(i)].name = "floor";
+  w.assign_mass(w.bodies[static_cast<size_t>(i)]);
+  return w;
+}
+
+// Three boxes stacked a little askew at (x, y), the top one dropped from higher up.
+void add_pile(World& w, double x, double y) {
+  for (int k = 0; k < 3; ++k) {
+    const Quat q(Eigen::AngleAxisd(0.04 * (k - 1), Vec3(1, 2, 3).normalized()));
+    test::add_box(w, Vec3(0.3, 0.25, 0.2), Vec3(x + 0.03 * k, y - 0.02 * k, 0.25 + 0.45 * k + 0.2 * (k == 2)), q);
+  }
+}
+
+// The no-overlap guarantee after a frame, across islands too (exact narrow phase).
+void expect_no_overlap(const World& w, int frame) {
+  for (const collision::Overlap& o : collision::find_overlaps(w, 1e-9)) {
+    const double diameter = std::min(w.shape_of(w.bodies[static_cast<size_t>(o.body_a)]).diameter(),
+                                     w.shape_of(w.bodies[static_cast<size_t>(o.body_b)]).diameter());
+    if (o.depth <= w.settings.solver.overlap_tolerance * diameter) continue;
+    ADD_FAILURE() << "frame " << frame << ": " << w.bodies[static_cast<size_t>(o.body_a)].name << " and "
+                  << w.bodies[static_cast<size_t>(o.body_b)].name << " overlap by " << o.depth;
+  }
+}
+
+bool same_state(const Body& a, const Body& b) {
+  return a.x == b.x && a.q.coeffs() == b.q.coeffs() && a.p == b.p && a.l == b.l;
+}
+
+TEST(BodyGroups, IslandsFollowTheBodiesNotTheLinkOrder) {
+  World w = floor_world();
+  for (int k = 0; k < 5; ++k) test::add_box(w, Vec3(0.1, 0.1, 0.1), Vec3(k, 0, 1));
+  BodyGroups groups;
+  groups.reset(w.bodies.size());
+  groups.link(5, 2);
+  groups.link(4, 1);
+  std::vector<char> member(w.bodies.size(), 1);
+  member[0] = 0;  // the floor
+  std::vector<Island> islands;
+  collect_islands(w, groups, member, islands);
+  ASSERT_EQ(islands.size(), 3u);
+  EXPECT_EQ(islands[0].bodies, (std::vector<int>{1, 4}));
+  EXPECT_EQ(islands[1].bodies, (std::vector<int>{2, 5}));
+  EXPECT_EQ(islands[2].bodies, (std::vector<int>{3}));
+}
+
+TEST(Islands, TwoPilesFarApartMoveBitForBitAsEachAlone) {
+  World a = floor_world(), b = floor_world(), both = floor_world();
+  add_pile(a, -5, 0);
+  add_pile(b, 5, 1);
+  add_pile(both, -5, 0);
+  add_pile(both, 5, 1);
+  for (World* w : {&a, &b, &both}) w->settings.solver.sleep.enabled = false;
+  Simulation sa(a), sb(b), sboth(both);
+  for (int f = 1; f <= 45; ++f) {
+    sa.step();
+    sb.step();
+    const FrameStats s = sboth.step();
+    if (f == 45) {
+      EXPECT_EQ(s.islands, 2);
+    }
+    for (size_t i = 1; i <= 3; ++i) {
+      ASSERT_TRUE(same_state(a.bodies[i], both.bodies[i])) << "pile A body " << i << " at frame " << f;
+      ASSERT_TRUE(same_state(b.bodies[i], both.bodies[i + 3])) << "pile B body " << i << " at frame " << f;
+    }
+  }
+}
+
+TEST(Islands, ABodyThrownFromOnePileIntoAnotherJoinsItWithoutOverlap) {
+  World w = floor_world();
+  add_pile(w, -1.2, 0);
+  add_pile(w, 1.2, 0);
+  w.settings.solver.sleep.enabled = false;
+  const int thrown = test::add_box(w, Vec3(0.2, 0.2, 0.2), Vec3(-1.2, 0, 1.9));
+  Body& t = w.bodies[static_cast<size_t>(thrown)];
+  t.p = t.mass * Vec3(4.0, 0, 2.5);
+  Simulation sim(w);
+  // Once the piles have landed (frame 8): the piles and the cube in flight
+  // are three islands; it hits the second pile, and they are one.
+  int in_flight = 0, joined = 0;
+  for (int f = 1; f <= 40; ++f) {
+    const FrameStats s = sim.step();
+    expect_no_overlap(w, f);
+    if (f < 8) continue;
+    if (s.islands == 3 && joined == 0) ++in_flight;
+    if (s.islands == 2 && in_flight > 0) ++joined;
+  }
+  EXPECT_GT(in_flight, 0);
+  EXPECT_GT(joined, 0);
+  EXPECT_GT(w.bodies[static_cast<size_t>(thrown)].x.x(), 0.5);
+}
+
+// Without the look-ahead, islands link only by their gaps at the frame's
+// start: a cube sliding fast into a pile learns of it only when the
+// positions say so, and the two islands are merged and solved again.
+TEST(Islands, IslandsThatMeetDuringThePositionLoopAreMergedWithoutOverlap) {
+  World w = floor_world();
+  w.settings.solver.look_ahead = false;
+  w.settings.solver.sleep.enabled = false;
+  add_pile(w, 1.0, 0);
+  const int slider = test::add_box(w, Vec3(0.2, 0.2, 0.2), Vec3(-1.0, 0.05, 0.2));
+  w.bodies[static_cast<size_t>(slider)].p = w.bodies[static_cast<size_t>(slider)].mass * Vec3(6.0, 0, 0);
+  Simulation sim(w);
+  bool joined = false;
+  for (int f = 1; f <= 30; ++f) {
+    const FrameStats s = sim.step();
+    expect_no_overlap(w, f);
+    if (f > 8 && s.islands == 1) joined = true;
+  }
+  EXPECT_TRUE(joined);
+  // It stopped at the pile (pushing it, perhaps), not in it or through it.
+  EXPECT_LT(w.bodies[static_cast<size_t>(slider)].x.x(), w.bodies[1].x.x() - 0.3 - 0.2 + 1e-3);
+}
+
+TEST(Sleeping, ASettledStackSleepsFrozenAndCostsNoQp) {
+  World w = floor_world();
+  add_pile(w, 0, 0);
+  Simulation sim(w);
+  int asleep_at = 0;
+  for (int f = 1; f <= 200 && asleep_at == 0; ++f) {
+    const FrameStats s = sim.step();
+    expect_no_overlap(w, f);
+    if (s.awake_bodies == 0) asleep_at = f;
+  }
+  ASSERT_GT(asleep_at, 0) << "the stack never slept";
+  const std::vector<Body> frozen = w.bodies;
+  for (int f = 0; f < 20; ++f) {
+    const FrameStats s = sim.step();
+    EXPECT_EQ(s.qps, 0);
+    EXPECT_EQ(s.islands, 0);
+    EXPECT_EQ(s.awake_bodies, 0);
+    EXPECT_GT(s.contacts, 0);  // its contacts are still reported
+  }
+  for (size_t i = 1; i < w.bodies.size(); ++i) {
+    EXPECT_TRUE(same_state(frozen[i], w.bodies[i])) << w.bodies[i].name;
+    EXPECT_EQ(w.bodies[i].velocity(), Vec3::Zero());
+    EXPECT_TRUE(sim.asleep(static_cast<int>(i)));
+  }
+}
+
+TEST(Sleeping, ADroppedCubeWakesTheSleepingStackWithoutOverlap) {
+  World w = floor_world();
+  add_pile(w, 0, 0);
+  w.settings.solver.sleep.frames = 10;
+  const int cube = test::add_box(w, Vec3(0.15, 0.15, 0.15), Vec3(0.1, 0.05, 16));
+  Simulation sim(w);
+  bool stack_slept = false, woken = false;
+  for (int f = 1; f <= 150; ++f) {
+    const FrameStats s = sim.step();
+    expect_no_overlap(w, f);
+    if (s.awake_bodies == 1 && !sim.asleep(cube)) stack_slept = true;
+    if (stack_slept && s.awake_bodies == 4) woken = true;
+  }
+  EXPECT_TRUE(stack_slept);
+  EXPECT_TRUE(woken);
+  EXPECT_GT(w.bodies[static_cast<size_t>(cube)].x.z(), 1.0);  // on the stack, not through it
+}
+
+TEST(Sleeping, SwitchedOffTheStackStillComesToRest) {
+  World w = floor_world();
+  add_pile(w, 0, 0);
+  w.settings.solver.sleep.enabled = false;
+  Simulation sim(w);
+  for (int f = 1; f <= 150; ++f) {
+    const FrameStats s = sim.step();
+    EXPECT_EQ(s.awake_bodies, 3);
+    expect_no_overlap(w, f);
+  }
+  for (size_t i = 1; i < w.bodies.size(); ++i) {
+    EXPECT_LT(w.bodies[i].velocity().norm(), 1e-3) << w.bodies[i].name;
+    EXPECT_LT(w.bodies[i].angular_velocity().norm(), 1e-2) << w.bodies[i].name;
+  }
+}
+
+// The bodies' states of `frames` frames of a bundled scene on `threads` threads.
+std::vector<Body> run_on_threads(const std::string& scene, int frames, int threads) {
+  Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/" + scene + ".json");
+  EXPECT_TRUE(loaded.ok()) << loaded.error();
+  if (!loaded.ok()) return {};
+  World w = std::move(loaded).value();
+  w.settings.solver.threads = threads;
+  Simulation sim(w);
+  EXPECT_EQ(sim.threads(), threads);
+  for (int f = 0; f < frames; ++f) sim.step();
+  return w.bodies;
+}
+
+void expect_same_on_1_2_4_threads(const std::string& scene, int frames) {
+  const std::vector<Body> one = run_on_threads(scene, frames, 1);
+  for (int threads : {2, 4}) {
+    const std::vector<Body> many = run_on_threads(scene, frames, threads);
+    ASSERT_EQ(many.size(), one.size());
+    for (size_t i = 0; i < one.size(); ++i) {
+      EXPECT_TRUE(same_state(one[i], many[i])) << one[i].name << " on " << threads << " threads";
+    }
+  }
+}
+
+TEST(Threads, ManyPilesAreBitIdenticalOnOneTwoAndFourThreads) { expect_same_on_1_2_4_threads("many-piles", 4); }
+
+}  // namespace
+}  // namespace oba
