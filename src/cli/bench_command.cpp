@@ -116,6 +116,7 @@ struct BenchOptions {
   std::string out = "out/bench";
   bool all = false;  // the eight scenes of Table 2
   std::optional<int> c_max;  // overrides the scenes' solver.hybrid.c_max
+  std::optional<int> threads;  // overrides the scenes' solver.threads
   bool quiet = false;
 };
 
@@ -200,6 +201,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   if (!loaded.ok()) return Error{loaded.error()};
   World world = std::move(loaded).value();
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
+  if (opt.threads) world.settings.solver.threads = *opt.threads;
   Release release;
   if (!opt.release.empty()) {
     if (!parse_release(opt.release, release)) return Error{"--release: expected EVERY:COUNT, got '" + opt.release + "'"};
@@ -403,6 +405,9 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                   "Hybrid: collisions per pair of bodies and frame resolved by retroactive detection, in every "
                   "scene (0: pure OBA; overrides the scenes' solver.hybrid.c_max)")
       ->check(whole_number(0, 1000000));
+  cmd->add_option("--threads", opt->threads,
+                  "Threads that solve the islands of a frame (0: all cores; overrides the scenes' solver.threads)")
+      ->check(whole_number(0, 1024));
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress output");
   cmd->callback([opt, &exit_code] { exit_code = bench(*opt); });
 }

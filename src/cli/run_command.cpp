@@ -44,6 +44,7 @@ struct RunOptions {
   // The hybrid's settings over the scene's (section 3.5), when given.
   std::optional<int> c_max;
   std::optional<double> v_min;
+  std::optional<int> threads;  // over the scene's solver.threads
 };
 
 int fail(const std::string& why, int code) {
@@ -88,6 +89,7 @@ int run(const RunOptions& opt) {
   World world = std::move(loaded).value();
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
   if (opt.v_min) world.settings.solver.hybrid_min_velocity = *opt.v_min;
+  if (opt.threads) world.settings.solver.threads = *opt.threads;
   // A resumed run writes contacts.csv as the run it continues did.
   const bool contacts = checkpoint ? checkpoint->contacts : opt.contacts;
   const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;
@@ -107,6 +109,7 @@ int run(const RunOptions& opt) {
   // After the constructor, whose starting accelerations the checkpoint replaces.
   if (checkpoint) {
     if (auto r = restore_checkpoint(*checkpoint, world); !r.ok()) return fail("resume", r.error(), kExitBadInput);
+    sim.reset_caches();  // as the checkpointing run did after writing it
   }
   auto write_glb = [&]() -> bool {
     auto r = outputs->write_glb();
@@ -206,6 +209,11 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(non_negative_number())
       ->excludes("--resume")
       ->excludes("--checkpoint-every");
+  // The thread count never changes the results, so a resume may take another.
+  cmd->add_option("--threads", opt->threads,
+                  "Threads that solve the islands of a frame (0: all cores; overrides the scene's solver.threads; "
+                  "the results do not depend on it)")
+      ->check(whole_number(0, 1024));
   cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
 }
 

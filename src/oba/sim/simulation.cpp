@@ -65,6 +65,12 @@ void Simulation::reset_caches() {
   position_.reset_caches();
   retroactive_.reset();
   links_ = collision::CollisionDetector();
+  // The islands of the next frame link by the contacts of the world as it
+  // stands, and every island starts awake: a checkpoint saves neither.
+  contacts_ = position_.find_current_contacts(world_);
+  awake_.resize(world_.bodies.size());
+  for (size_t i = 0; i < world_.bodies.size(); ++i) awake_[i] = world_.bodies[i].is_dynamic() ? 1 : 0;
+  calm_.assign(world_.bodies.size(), 0);
 }
 
 Simulation::Simulation(World& world)
@@ -426,6 +432,9 @@ FrameStats Simulation::step() {
   const size_t n = world_.bodies.size();
   FrameStats stats;
   if (log_ != nullptr) log_->frame = world_.frame + 1;
+  // Bodies added since the last frame (oba bench --release) start awake.
+  for (size_t i = awake_.size(); i < n; ++i) awake_.push_back(world_.bodies[i].is_dynamic() ? 1 : 0);
+  calm_.resize(n, 0);
   apply_scripted_events();
 
   // Targets: where free flight takes each awake dynamic body (section 3.1),

@@ -61,7 +61,8 @@ class Simulation {
 
   // Drops every cache that carries over between frames, so that the next
   // frame computes what a simulation started from the current world would
-  // (what a resumed run does).
+  // (what a resumed run does, after restoring its checkpoint): the contacts
+  // are found again and every island wakes.
   void reset_caches();
 
  private:
