@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev     # scene files
   libcli11-dev           # the oba command line
   libtinygltf-dev        # glTF 2.0 output
+  libtbb-dev             # oneTBB: the islands of a frame on all cores (src/oba/sim)
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium               # headless browser of `oba render` and the viewer tests (tests/viewer)
   blender python3-numpy  # the Blender import test; its glTF importer needs numpy
