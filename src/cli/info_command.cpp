@@ -46,7 +46,13 @@ nlohmann::ordered_json info_json(const World& w, const std::vector<SceneWarning>
       {"qp_backend", v.qp_backend},
       {"look_ahead", v.look_ahead},
       {"active_set_guess", v.active_set_guess},
-      {"hybrid", {{"c_max", v.hybrid_max_collisions}, {"v_min", v.hybrid_min_velocity}}}};
+      {"hybrid", {{"c_max", v.hybrid_max_collisions}, {"v_min", v.hybrid_min_velocity}}},
+      {"sleep",
+       {{"enabled", v.sleep.enabled},
+        {"linear_speed", v.sleep.linear_speed},
+        {"angular_speed", v.sleep.angular_speed},
+        {"frames", v.sleep.frames}}},
+      {"threads", v.threads}};
   nlohmann::ordered_json out = {{"file", path},
                         {"name", w.name},
                         {"settings",
@@ -96,6 +102,13 @@ void print_table(const World& w, const std::string& path) {
   std::printf("           contact_tolerance %g  max_position_iterations %d  acceleration_iterations %d\n",
               s.solver.contact_tolerance, s.solver.max_position_iterations, s.solver.acceleration_iterations);
   std::printf("hybrid     c_max %d  v_min %g\n", s.solver.hybrid_max_collisions, s.solver.hybrid_min_velocity);
+  const SleepSettings& z = s.solver.sleep;
+  if (z.enabled) {
+    std::printf("sleep      below %g m/s and %g rad/s for %d frames\n", z.linear_speed, z.angular_speed, z.frames);
+  } else {
+    std::printf("sleep      off\n");
+  }
+  std::printf("threads    %d%s\n", s.solver.threads, s.solver.threads == 0 ? " (all cores)" : "");
   std::printf("\nmaterials  %zu\n", w.materials.size());
   for (const Material& m : w.materials) {
     std::printf("  %-16s mu %-6g eps %-6g density %g kg/m^3\n", m.name.c_str(), m.friction, m.restitution,
