@@ -231,6 +231,7 @@ void Simulation::build_islands() {
   poses_.resize(n);
   reach_.assign(n, BodyReach{});
   moving_.assign(n, 0);
+  link_scope_.clear();  // static bodies and animated ones at rest link nothing
   double max_reach = 0.0;
   for (size_t i = 0; i < n; ++i) {
     const Body& b = world_.bodies[i];
@@ -238,6 +239,7 @@ void Simulation::build_islands() {
     if (awake_[i]) reach_[i] = reach_of(world_, b, targets_.pose[i]);
     max_reach = std::max(max_reach, reach_[i].shift.norm() + reach_[i].sweep);
     moving_[i] = (awake_[i] || animated_moving(b)) ? 1 : 0;
+    if (b.is_dynamic() || moving_[i]) link_scope_.push_back(static_cast<int>(i));
   }
   groups_.reset(n);
   wake_.assign(n, 0);
@@ -259,7 +261,8 @@ void Simulation::build_islands() {
   // Close with the look-ahead of the position update: the pairs it would
   // find in its first detection. Two bodies at rest skip the narrow phase;
   // their contacts of the last frame link them.
-  for (const collision::ClosePair& cp : links_.find_close_pairs(world_, poses_, s.close_distance + 2.0 * max_reach, {}, moving_)) {
+  for (const collision::ClosePair& cp :
+       links_.find_close_pairs(world_, poses_, s.close_distance + 2.0 * max_reach, link_scope_, moving_)) {
     const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
     if (cp.plane.distance < s.close_distance + pair_reach(reach_[a], reach_[b], cp.plane.n)) link(cp.parts.body_a, cp.parts.body_b);
   }
@@ -330,17 +333,20 @@ void Simulation::solve_positions(std::span<const int> which, FrameStats& stats) 
 const std::vector<int>& Simulation::merge_islands() {
   const size_t n = world_.bodies.size();
   dirty_.clear();
+  link_scope_.clear();
   for (size_t i = 0; i < n; ++i) {
     poses_[i] = world_.bodies[i].pose();
     moving_[i] = awake_[i];
+    if (world_.bodies[i].is_dynamic()) link_scope_.push_back(static_cast<int>(i));
   }
   // Two bodies of different islands (or one asleep) closer than the close
   // distance: their islands did not see each other.
   bool merged = false;
-  for (const collision::ClosePair& cp : links_.find_close_pairs(world_, poses_, world_.settings.solver.close_distance, {}, moving_)) {
+  for (const collision::ClosePair& cp :
+       links_.find_close_pairs(world_, poses_, world_.settings.solver.close_distance, link_scope_, moving_)) {
     const int a = cp.parts.body_a, b = cp.parts.body_b;
     const int oa = owner_[static_cast<size_t>(a)], ob = owner_[static_cast<size_t>(b)];
-    if (oa == -1 || ob == -1 || oa == ob) continue;
+    if (oa == ob) continue;
     groups_.link(a, b);
     merged = true;
   }

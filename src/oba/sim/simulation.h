@@ -128,6 +128,7 @@ class Simulation {
   std::vector<int> calm_;               // per body: frames in a row below the sleep speeds
   std::vector<int> owner_, old_owner_;  // per body: its island, -1 cannot move, -2 asleep
   std::vector<int> all_islands_, dirty_;
+  std::vector<int> link_scope_;  // the bodies of links_'s broad phase
   std::vector<Pose> poses_, start_poses_;
   std::vector<BodyReach> reach_;
   std::vector<collision::CollisionDetector*> lend_to_;
