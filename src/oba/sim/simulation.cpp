@@ -225,6 +225,20 @@ int Simulation::limit_group_energy(const Worker& w, const Island& island) {
   return scaled;
 }
 
+void Simulation::wake_linked_groups() {
+  const size_t n = world_.bodies.size();
+  island_awake_.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (awake_[i]) island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))] = 1;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!world_.bodies[i].is_dynamic() || awake_[i]) continue;
+    if (!island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))]) continue;
+    awake_[i] = 1;
+    calm_[i] = 0;
+  }
+}
+
 void Simulation::build_islands() {
   const size_t n = world_.bodies.size();
   const SolverSettings& s = world_.settings.solver;
@@ -264,21 +278,18 @@ void Simulation::build_islands() {
   for (const collision::ClosePair& cp :
        links_.find_close_pairs(world_, poses_, s.close_distance + 2.0 * max_reach, link_scope_, moving_)) {
     const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
-    if (cp.plane.distance < s.close_distance + pair_reach(reach_[a], reach_[b], cp.plane.n)) link(cp.parts.body_a, cp.parts.body_b);
+    const double reach = pair_reach(reach_[a], reach_[b], cp.plane.n);
+    if (cp.plane.distance < s.close_distance + reach) link(cp.parts.body_a, cp.parts.body_b);
   }
   for (const collision::Contact& c : contacts_) link(c.body_a, c.body_b);
   for (const Joint& j : world_.joints) link(j.body_a, j.body_b);
 
-  // A group with an awake body is awake as a whole.
-  island_awake_.assign(n, 0);
   for (size_t i = 0; i < n; ++i) {
-    if (awake_[i] || wake_[i]) island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))] = 1;
-  }
-  for (size_t i = 0; i < n; ++i) {
-    if (!world_.bodies[i].is_dynamic() || awake_[i] || !island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))]) continue;
+    if (!wake_[i]) continue;
     awake_[i] = 1;
     calm_[i] = 0;
   }
+  wake_linked_groups();
   collect_islands(world_, groups_, awake_, islands_);
   owner_.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
@@ -305,16 +316,16 @@ std::unique_ptr<Simulation::Worker> Simulation::take_worker() {
 void Simulation::solve_positions(std::span<const int> which, FrameStats& stats) {
   while (workers_.size() < islands_.size()) workers_.push_back(take_worker());
   // The islands' caches come from the store, by pair (close_pairs.h), and go back after.
-  old_owner_.assign(owner_.size(), -2);
+  lend_owner_.assign(owner_.size(), -2);
   for (size_t i = 0; i < owner_.size(); ++i) {
-    if (owner_[i] == -1) old_owner_[i] = -1;
+    if (owner_[i] == -1) lend_owner_[i] = -1;
   }
   for (int k : which) {
-    for (int b : islands_[static_cast<size_t>(k)].bodies) old_owner_[static_cast<size_t>(b)] = k;
+    for (int b : islands_[static_cast<size_t>(k)].bodies) lend_owner_[static_cast<size_t>(b)] = k;
   }
   lend_to_.resize(islands_.size());
   for (size_t k = 0; k < islands_.size(); ++k) lend_to_[k] = &workers_[k]->position.detector();
-  position_.detector().lend_caches(old_owner_, lend_to_);
+  position_.detector().lend_caches(lend_owner_, lend_to_);
   for_islands(which, [&](int k) {
     const Island& island = islands_[static_cast<size_t>(k)];
     Worker& w = *workers_[static_cast<size_t>(k)];
@@ -351,15 +362,7 @@ const std::vector<int>& Simulation::merge_islands() {
     merged = true;
   }
   if (!merged) return dirty_;
-  island_awake_.assign(n, 0);
-  for (size_t i = 0; i < n; ++i) {
-    if (awake_[i]) island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))] = 1;
-  }
-  for (size_t i = 0; i < n; ++i) {
-    if (!world_.bodies[i].is_dynamic() || awake_[i] || !island_awake_[static_cast<size_t>(groups_.root(static_cast<int>(i)))]) continue;
-    awake_[i] = 1;
-    calm_[i] = 0;
-  }
+  wake_linked_groups();
   // The new islands: one that is an old island unchanged keeps its worker
   // and its result; the others start again from the frame's start poses.
   const std::vector<int> before = owner_;
@@ -372,8 +375,9 @@ const std::vector<int>& Simulation::merge_islands() {
   for (size_t k = 0; k < islands_.size(); ++k) {
     const std::vector<int>& bodies = islands_[k].bodies;
     const int j = before[static_cast<size_t>(bodies.front())];
+    const auto was_in_j = [&](int b) { return before[static_cast<size_t>(b)] == j; };
     const bool same = j >= 0 && old_size[static_cast<size_t>(j)] == bodies.size() &&
-                      std::all_of(bodies.begin(), bodies.end(), [&](int b) { return before[static_cast<size_t>(b)] == j; });
+                      std::all_of(bodies.begin(), bodies.end(), was_in_j);
     if (same) {
       workers_[k] = std::move(old[static_cast<size_t>(j)]);
     } else {
@@ -418,7 +422,8 @@ void Simulation::update_sleep() {
     for (int body : island.bodies) {
       const size_t i = static_cast<size_t>(body);
       const Body& b = world_.bodies[i];
-      const bool calm = b.velocity().norm() < s.sleep.linear_speed && b.angular_velocity().norm() < s.sleep.angular_speed;
+      const bool calm =
+          b.velocity().norm() < s.sleep.linear_speed && b.angular_velocity().norm() < s.sleep.angular_speed;
       calm_[i] = calm ? calm_[i] + 1 : 0;
       asleep = asleep && calm_[i] >= s.sleep.frames && !near_animated_[i];
     }

@@ -42,7 +42,9 @@ class Simulation {
   FrameStats step();
 
   // Whether dynamic body b is asleep (docs/frame-loop.md: sleeping).
-  bool asleep(int body) const { return awake_[static_cast<size_t>(body)] == 0 && world_.bodies[static_cast<size_t>(body)].is_dynamic(); }
+  bool asleep(int body) const {
+    return world_.bodies[static_cast<size_t>(body)].is_dynamic() && awake_[static_cast<size_t>(body)] == 0;
+  }
   // The threads that solve the islands (SolverSettings::threads, 0 resolved to the cores).
   int threads() const { return threads_; }
 
@@ -86,6 +88,8 @@ class Simulation {
   // animated bodies moved): sleeping islands within reach of an awake or a
   // moving animated body, or linked to one, wake.
   void build_islands();
+  // Wakes every sleeping body whose group (groups_) holds an awake one.
+  void wake_linked_groups();
   // The position update of the islands `which`, each from the frame's start poses.
   void solve_positions(std::span<const int> which, FrameStats& stats);
   // Merges the islands (and wakes the sleeping ones) that came closer than
@@ -124,9 +128,10 @@ class Simulation {
   BodyGroups groups_;
   collision::CollisionDetector links_;  // the island links and merges (its own caches)
   std::vector<char> awake_;             // per body: dynamic and not asleep
-  std::vector<char> moving_, wake_, near_animated_, island_awake_, animated_near_;
+  std::vector<char> moving_, wake_, near_animated_, island_awake_;  // per body
   std::vector<int> calm_;               // per body: frames in a row below the sleep speeds
-  std::vector<int> owner_, old_owner_;  // per body: its island, -1 cannot move, -2 asleep
+  std::vector<int> owner_;       // per body: its island, -1 cannot move, -2 asleep
+  std::vector<int> lend_owner_;  // per body: the island that borrows its pairs' caches (lend_caches)
   std::vector<int> all_islands_, dirty_;
   std::vector<int> link_scope_;  // the bodies of links_'s broad phase
   std::vector<Pose> poses_, start_poses_;
