@@ -96,6 +96,16 @@ TEST(Resume, RefusesAFolderWithoutCheckpoint) {
   EXPECT_EQ(oba("run -q"), 2);  // neither a scene nor --resume
 }
 
+// The islands of Many-piles on 1 and 2 threads: the same trajectory, byte for byte.
+TEST(Run, ThreadsDoNotChangeTheTrajectory) {
+  const std::string piles = std::string(OBA_SOURCE_DIR) + "/scenes/many-piles.json";
+  const fs::path one = fresh_dir("threads1"), two = fresh_dir("threads2");
+  ASSERT_EQ(oba("run " + piles + " -q --frames 3 --threads 1 --out " + one.string()), 0);
+  ASSERT_EQ(oba("run " + piles + " -q --frames 3 --threads 2 --out " + two.string()), 0);
+  EXPECT_TRUE(slurp(one / "trajectory.csv") == slurp(two / "trajectory.csv"));
+  EXPECT_EQ(oba("run " + piles + " -q --frames 1 --threads -1 --out " + one.string()), 2);
+}
+
 TEST(Run, ListsContactsCsvAmongTheFilesWritten) {
   const fs::path dir = fresh_dir("contacts"), out = dir / "out";
   const std::string err = oba_stderr("run " + kStack + " --frames 15 --contacts --out " + out.string(), dir);

@@ -232,13 +232,18 @@ TEST(SceneErrors, EveryProblemOnItsOwnLine) {
 TEST(SceneErrors, SolverSettings) {
   json s = minimal_scene();
   s["solver"] = {{"objective", "speed"}, {"rotation_bound", 4}, {"look_ahead", 1}, {"qp_backend", "cplex"},
-                 {"hybrid", {{"c_max", -1}}}};
+                 {"hybrid", {{"c_max", -1}}}, {"sleep", {{"frames", 0}, {"linear_speed", -1}, {"on", true}}},
+                 {"threads", -2}};
   EXPECT_EQ(load_error(s),
             "t.json:/solver/objective: must be one of diameter, mass, got \"speed\"\n"
             "t.json:/solver/rotation_bound: must be at most π radians, got 4\n"
             "t.json:/solver/look_ahead: must be true or false, got 1\n"
             "t.json:/solver/qp_backend: must be one of oba, clp, got \"cplex\"\n"
-            "t.json:/solver/hybrid/c_max: must be an integer between 0 and 1000000, got -1");
+            "t.json:/solver/hybrid/c_max: must be an integer between 0 and 1000000, got -1\n"
+            "t.json:/solver/sleep/on: unknown key 'on' (allowed: enabled, linear_speed, angular_speed, frames)\n"
+            "t.json:/solver/sleep/linear_speed: must not be negative, got -1\n"
+            "t.json:/solver/sleep/frames: must be an integer between 1 and 1000000, got 0\n"
+            "t.json:/solver/threads: must be an integer between 0 and 1024, got -2");
 }
 
 TEST(SceneErrors, ControlCharactersStayOnOneLine) {

@@ -40,7 +40,9 @@ TEST(SceneWorld, SettingsAreRead) {
                  {"rotation_bound", 0.2},       {"overlap_tolerance", 1e-5}, {"contact_tolerance", 2e-3},
                  {"improvement_tolerance", 1e-4}, {"max_position_iterations", 7}, {"acceleration_iterations", 4},
                  {"restitution_threshold", 0.25}, {"qp_backend", "clp"}, {"hybrid", {{"c_max", 1}, {"v_min", 0.5}}},
-                 {"look_ahead", false}};
+                 {"look_ahead", false},
+                 {"sleep", {{"enabled", false}, {"linear_speed", 0.02}, {"angular_speed", 0.1}, {"frames", 12}}},
+                 {"threads", 3}};
   const World w = load(s);
   EXPECT_EQ(w.name, "t");
   EXPECT_EQ(w.settings.gravity, Vec3(0, -9.81, 0));
@@ -61,6 +63,11 @@ TEST(SceneWorld, SettingsAreRead) {
   EXPECT_EQ(v.hybrid_max_collisions, 1);
   EXPECT_EQ(v.hybrid_min_velocity, 0.5);
   EXPECT_FALSE(v.look_ahead);
+  EXPECT_FALSE(v.sleep.enabled);
+  EXPECT_EQ(v.sleep.linear_speed, 0.02);
+  EXPECT_EQ(v.sleep.angular_speed, 0.1);
+  EXPECT_EQ(v.sleep.frames, 12);
+  EXPECT_EQ(v.threads, 3);
 }
 
 TEST(SceneWorld, DefaultsAreThePapers) {
