@@ -61,6 +61,12 @@ struct Simulation::Pool {
 
 Simulation::~Simulation() = default;
 
+void Simulation::wake_all() {
+  awake_.resize(world_.bodies.size());
+  for (size_t i = 0; i < world_.bodies.size(); ++i) awake_[i] = world_.bodies[i].is_dynamic() ? 1 : 0;
+  calm_.assign(world_.bodies.size(), 0);
+}
+
 void Simulation::reset_caches() {
   position_.reset_caches();
   retroactive_.reset();
@@ -68,16 +74,13 @@ void Simulation::reset_caches() {
   // The islands of the next frame link by the contacts of the world as it
   // stands, and every island starts awake: a checkpoint saves neither.
   contacts_ = position_.find_current_contacts(world_);
-  awake_.resize(world_.bodies.size());
-  for (size_t i = 0; i < world_.bodies.size(); ++i) awake_[i] = world_.bodies[i].is_dynamic() ? 1 : 0;
-  calm_.assign(world_.bodies.size(), 0);
+  wake_all();
 }
 
 Simulation::Simulation(World& world)
     : world_(world),
       position_(qp::parse_backend(world.settings.solver.qp_backend)),
       retroactive_(qp::parse_backend(world.settings.solver.qp_backend)),
-      momentum_(qp::parse_backend(world.settings.solver.qp_backend)),
       acceleration_(qp::parse_backend(world.settings.solver.qp_backend)) {
   move_animated_bodies(world_.time);
   // The accelerations at the start come from the contacts at the start, as
@@ -87,16 +90,13 @@ Simulation::Simulation(World& world)
   acceleration_.apply(world_, contacts_);
   threads_ = resolve_threads(world_.settings.solver.threads);
   if (threads_ > 1) pool_ = std::make_unique<Pool>(threads_);
-  awake_.resize(world_.bodies.size());
-  for (size_t i = 0; i < world_.bodies.size(); ++i) awake_[i] = world_.bodies[i].is_dynamic() ? 1 : 0;
-  calm_.assign(world_.bodies.size(), 0);
+  wake_all();
 }
 
 void Simulation::set_qp_log(QpLog* log) {
   log_ = log;
   position_.set_log(log);
   retroactive_.set_log(log);
-  momentum_.set_log(log);
   acceleration_.set_log(log);
   for (auto* list : {&workers_, &spare_}) {
     for (const std::unique_ptr<Worker>& w : *list) {

@@ -88,6 +88,8 @@ class Simulation {
   // animated bodies moved): sleeping islands within reach of an awake or a
   // moving animated body, or linked to one, wake.
   void build_islands();
+  // Every dynamic body awake, none calm.
+  void wake_all();
   // Wakes every sleeping body whose group (groups_) holds an awake one.
   void wake_linked_groups();
   // The position update of the islands `which`, each from the frame's start poses.
@@ -108,7 +110,6 @@ class Simulation {
   World& world_;
   PositionUpdate position_;
   RetroactiveDetection retroactive_;
-  MomentumUpdate momentum_;
   AccelerationUpdate acceleration_;
   PositionTargets targets_;
   std::vector<std::pair<Vec3, Vec3>> accelerations_before_;  // per body: a, α at the frame's start
