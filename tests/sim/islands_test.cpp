@@ -177,6 +177,54 @@ TEST(Sleeping, ADroppedCubeWakesTheSleepingStackWithoutOverlap) {
   EXPECT_GT(w.bodies[static_cast<size_t>(cube)].x.z(), 1.0);  // on the stack, not through it
 }
 
+TEST(Sleeping, ABlastWakesTheSleepingStack) {
+  World w = floor_world();
+  add_pile(w, 0, 0);
+  w.settings.solver.sleep.frames = 10;
+  // Once frame 120 is done (the stack sleeps from about frame 60 on).
+  w.events.push_back(BlastEvent{120, Vec3(0.8, 0, 0.3), 1.5, 300.0});
+  Simulation sim(w);
+  Vec3 slept_at = Vec3::Zero();
+  for (int f = 1; f <= 130; ++f) {
+    const FrameStats s = sim.step();
+    expect_no_overlap(w, f);
+    if (f == 120) {
+      EXPECT_EQ(s.awake_bodies, 0);
+      slept_at = w.bodies[1].x;
+    }
+    if (f == 121) {
+      EXPECT_EQ(s.awake_bodies, 3);
+    }
+  }
+  EXPECT_GT((w.bodies[1].x - slept_at).norm(), 0.01);  // pushed away from the blast
+}
+
+TEST(Sleeping, AnAnimatedPaddleWakesTheSleepingStackAndPushesItWithoutOverlap) {
+  World w = floor_world();
+  add_pile(w, 0, 0);
+  w.settings.solver.sleep.frames = 10;
+  // Still until 4 s (frame 120), then 2.5 m/s through the stack.
+  const int paddle = test::add_box(w, Vec3(0.05, 1.0, 0.6), Vec3(-3.0, 0, 0.6));
+  w.bodies[static_cast<size_t>(paddle)].kind = BodyKind::kAnimated;
+  w.bodies[static_cast<size_t>(paddle)].path = 0;
+  w.assign_mass(w.bodies[static_cast<size_t>(paddle)]);
+  w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                                             {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                                             {6.0, Pose{Vec3(2.0, 0, 0.6), Quat::Identity()}}},
+                       Interpolation::kLinear);
+  Simulation sim(w);
+  bool slept = false, woken = false;
+  for (int f = 1; f <= 170; ++f) {
+    const FrameStats s = sim.step();
+    expect_no_overlap(w, f);
+    if (f > 100 && f < 140 && s.awake_bodies == 0) slept = true;
+    if (slept && s.awake_bodies == 3) woken = true;
+  }
+  EXPECT_TRUE(slept);
+  EXPECT_TRUE(woken);
+  for (size_t i = 1; i <= 3; ++i) EXPECT_GT(w.bodies[i].x.x(), 0.3) << w.bodies[i].name;  // pushed along
+}
+
 TEST(Sleeping, SwitchedOffTheStackStillComesToRest) {
   World w = floor_world();
   add_pile(w, 0, 0);
