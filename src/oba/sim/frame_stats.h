@@ -30,12 +30,14 @@ struct FrameStats {
   int rd_events = 0;            // collisions resolved by the hybrid's retroactive detection
   double rd_seconds = 0.0;      // wall-clock time of retroactive detection
   std::uint64_t state_hash = 0;  // of every body's state at the frame's end (world/state_hash.h), < 2^53
+  int awake_bodies = 0;         // dynamic bodies not asleep at the frame's end
+  int islands = 0;              // islands solved (the awake ones, after merges)
 
-  static constexpr std::array<std::string_view, 20> kColumns = {
+  static constexpr std::array<std::string_view, 22> kColumns = {
       "frame", "time", "seconds", "close_pairs", "critical_vertices", "collisions", "contacts", "qps",
       "rollbacks", "position_iterations", "position_seconds", "momentum_seconds", "acceleration_seconds",
       "kinetic_energy", "potential_energy", "warnings", "energy_limited", "rd_events", "rd_seconds",
-      "state_hash"};
+      "state_hash", "awake_bodies", "islands"};
 
   std::array<double, kColumns.size()> values() const {
     return {static_cast<double>(frame), time, seconds, static_cast<double>(close_pairs),
@@ -44,7 +46,7 @@ struct FrameStats {
             static_cast<double>(position_iterations), position_seconds, momentum_seconds,
             acceleration_seconds, kinetic_energy, potential_energy, static_cast<double>(warnings),
             static_cast<double>(energy_limited), static_cast<double>(rd_events), rd_seconds,
-            static_cast<double>(state_hash)};
+            static_cast<double>(state_hash), static_cast<double>(awake_bodies), static_cast<double>(islands)};
   }
 };
 

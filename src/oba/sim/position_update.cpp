@@ -23,6 +23,48 @@ constexpr double kJointTolerance = 0.1;
 // The relative duality gap a stalled position QP may keep (stage_qp.h).
 constexpr double kStalledGap = 1e-6;
 
+// Every dynamic body of the world, in order.
+void all_dynamic(const World& world, std::vector<int>& out) {
+  out.clear();
+  for (size_t i = 0; i < world.bodies.size(); ++i) {
+    if (world.bodies[i].is_dynamic()) out.push_back(static_cast<int>(i));
+  }
+}
+
+// The poses of `bodies`, in their order, into `p`, which keeps its storage.
+void current_poses(const World& world, std::span<const int> bodies, std::vector<Pose>& p) {
+  p.resize(bodies.size());
+  for (size_t k = 0; k < p.size(); ++k) p[k] = world.bodies[static_cast<size_t>(bodies[k])].pose();
+}
+
+// The iterates to roll back to, a stack whose pose vectors are reused from
+// push to push and run to run.
+class IterateStack {
+ public:
+  void push(const World& world, std::span<const int> bodies) {
+    if (size_ == poses_.size()) poses_.emplace_back();
+    current_poses(world, bodies, poses_[size_++]);
+  }
+  bool empty() const { return size_ == 0; }
+  const std::vector<Pose>& back() const { return poses_[size_ - 1]; }
+  void pop_back() { --size_; }
+  void clear() { size_ = 0; }
+
+ private:
+  std::vector<std::vector<Pose>> poses_;
+  size_t size_ = 0;
+};
+
+void restore(World& world, std::span<const int> bodies, const std::vector<Pose>& p) {
+  for (size_t k = 0; k < p.size(); ++k) {
+    Body& b = world.bodies[static_cast<size_t>(bodies[k])];
+    b.x = p[k].position;
+    b.q = p[k].orientation;
+  }
+}
+
+}  // namespace
+
 // How far body b may still move: its displacement to the target, and the
 // sweep of its farthest point by the remaining rotation.
 BodyReach reach_of(const World& world, const Body& b, const Pose& target) {
@@ -47,39 +89,6 @@ double pair_reach(const BodyReach& a, const BodyReach& b, const Vec3& n) {
   return std::max(0.0, (a.shift - b.shift).dot(n)) + a.sweep + b.sweep;
 }
 
-// The bodies' poses into `p`, which keeps its storage.
-void current_poses(const World& world, std::vector<Pose>& p) {
-  p.resize(world.bodies.size());
-  for (size_t i = 0; i < p.size(); ++i) p[i] = world.bodies[i].pose();
-}
-
-// The iterates to roll back to, a stack whose pose vectors are reused from
-// push to push and run to run.
-class IterateStack {
- public:
-  void push(const World& world) {
-    if (size_ == poses_.size()) poses_.emplace_back();
-    current_poses(world, poses_[size_++]);
-  }
-  bool empty() const { return size_ == 0; }
-  const std::vector<Pose>& back() const { return poses_[size_ - 1]; }
-  void pop_back() { --size_; }
-  void clear() { size_ = 0; }
-
- private:
-  std::vector<std::vector<Pose>> poses_;
-  size_t size_ = 0;
-};
-
-void restore(World& world, const std::vector<Pose>& p) {
-  for (size_t i = 0; i < p.size(); ++i) {
-    world.bodies[i].x = p[i].position;
-    world.bodies[i].q = p[i].orientation;
-  }
-}
-
-}  // namespace
-
 // The state of one run of the loop of Table 1.
 struct PositionUpdate::Loop {
   PositionUpdateStats stats;
@@ -100,7 +109,7 @@ struct PositionUpdate::Loop {
   void start(size_t bodies) {
     stats = {};
     history.clear();
-    reach.resize(bodies);
+    reach.assign(bodies, BodyReach{});  // zero for the bodies outside the run
     last_feasible = true;
     elastic = false;
     objective_before_step = std::numeric_limits<double>::infinity();
@@ -155,10 +164,16 @@ ClosePair& PositionUpdate::add_pair(const collision::PartPair& parts) {
 }
 
 double PositionUpdate::objective(const World& world, const PositionTargets& targets) {
+  std::vector<int> all;
+  all_dynamic(world, all);
+  return objective(world, targets, all);
+}
+
+double PositionUpdate::objective(const World& world, const PositionTargets& targets, std::span<const int> bodies) {
   double total = 0.0;
-  for (size_t i = 0; i < world.bodies.size(); ++i) {
+  for (int body : bodies) {
+    const size_t i = static_cast<size_t>(body);
     const Body& b = world.bodies[i];
-    if (!b.is_dynamic()) continue;
     Vec3 dx, dr;
     target_perturbation(b.pose(), targets.pose[i], dx, dr);
     if (world.settings.solver.objective == PositionObjective::kDiameterWeighted) {
@@ -174,16 +189,17 @@ double PositionUpdate::objective(const World& world, const PositionTargets& targ
 int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& reach, double& max_excess) {
   const SolverSettings& s = world.settings.solver;
   poses_.resize(world.bodies.size());
+  for (int i : scope_) poses_[static_cast<size_t>(i)] = world.bodies[static_cast<size_t>(i)].pose();
   double max_reach = 0.0;  // bounds every pair's reach by twice itself
-  for (size_t i = 0; i < world.bodies.size(); ++i) {
-    poses_[i] = world.bodies[i].pose();
+  for (int body : bodies_) {
+    const size_t i = static_cast<size_t>(body);
     max_reach = std::max(max_reach, reach[i].shift.norm() + reach[i].sweep);
   }
 
   // Find current close pairs and add them to S (Table 1, first step).
   seen_.assign(pairs_.size(), 0);
   new_pairs_.clear();
-  const auto& found = detector_.find_close_pairs(world, poses_, s.close_distance + 2.0 * max_reach);
+  const auto& found = detector_.find_close_pairs(world, poses_, s.close_distance + 2.0 * max_reach, scope_);
   for (const collision::ClosePair& cp : found) {
     const size_t a = static_cast<size_t>(cp.parts.body_a), b = static_cast<size_t>(cp.parts.body_b);
     int k = find_pair(cp.parts);  // the broad phase names each pair once, so new ones need no lookup
@@ -226,7 +242,7 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
   }
   // A joint's common point that came apart (linearisation of (26)) counts
   // like an overlap: the loop goes on until it is closed.
-  for (const Joint& j : world.joints) {
+  for (const Joint& j : joints_) {
     double size = world.shape_of(world.bodies[static_cast<size_t>(j.body_a)]).diameter();
     if (j.body_b >= 0) size = std::min(size, world.shape_of(world.bodies[static_cast<size_t>(j.body_b)]).diameter());
     max_excess = std::max(max_excess, world.joint_gap(j).norm() - kJointTolerance * s.overlap_tolerance * size);
@@ -235,9 +251,9 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
 }
 
 void PositionUpdate::apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x) {
-  for (size_t i = 0; i < world.bodies.size(); ++i) {
+  for (int body : bodies_) {
+    const size_t i = static_cast<size_t>(body);
     Body& b = world.bodies[i];
-    if (!b.is_dynamic()) continue;
     const int v = qp_builder_.body_variable(static_cast<int>(i));
     if (v < 0) {
       // Unconstrained: the QP's optimum is the target, exactly.
@@ -252,15 +268,31 @@ void PositionUpdate::apply_step(World& world, const PositionTargets& targets, co
 }
 
 PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets) {
+  all_dynamic(world, all_bodies_);
+  return run(world, targets, all_bodies_, world.joints);
+}
+
+PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets, std::span<const int> bodies,
+                                        std::span<const Joint> joints) {
   const SolverSettings& s = world.settings.solver;
+  bodies_ = bodies;
+  joints_ = joints;
+  // The broad phase's bodies: the run's and, merged in order, those that cannot move.
+  scope_.clear();
+  size_t next = 0;
+  for (size_t i = 0; i < world.bodies.size(); ++i) {
+    const bool mine = next < bodies.size() && static_cast<size_t>(bodies[next]) == i;
+    if (mine) ++next;
+    if (mine || !world.bodies[i].is_dynamic()) scope_.push_back(static_cast<int>(i));
+  }
   clear_pairs();
   Loop& loop = *loop_;
   loop.start(world.bodies.size());
-  current_poses(world, loop.best);
+  current_poses(world, bodies_, loop.best);
   bool converged = false;
   for (int iteration = 0;; ++iteration) {
     const int added = find_pairs(world, targets, loop);
-    const double objective_now = objective(world, targets);
+    const double objective_now = objective(world, targets, bodies_);
     remember_best(world, objective_now, loop);
     if (iteration > 0 && has_converged(loop, added, objective_now, s.improvement_tolerance)) {
       converged = true;
@@ -268,7 +300,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     }
     if (loop.stats.iterations >= s.max_position_iterations) break;
 
-    qp_builder_.build(world, targets, pairs_, loop.elastic, problem_);
+    qp_builder_.build(world, targets, pairs_, joints_, loop.elastic, problem_);
     if (problem_.num_variables() == 0) {
       // Nothing constrains any body: every one goes to its target.
       apply_step(world, targets, Eigen::VectorXd());
@@ -288,16 +320,18 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
 }
 
 int PositionUpdate::find_pairs(const World& world, const PositionTargets& targets, Loop& loop) {
-  for (size_t i = 0; i < world.bodies.size(); ++i)
+  for (int body : bodies_) {
+    const size_t i = static_cast<size_t>(body);
     loop.reach[i] = reach_of(world, world.bodies[i], targets.pose[i]);
+  }
   return detect(world, loop.reach, loop.excess);
 }
 
-void PositionUpdate::remember_best(const World& world, double objective_now, Loop& loop) {
+void PositionUpdate::remember_best(const World& world, double objective_now, Loop& loop) const {
   const double positive_excess = std::max(0.0, loop.excess);
   if (positive_excess < loop.best_excess ||
       (positive_excess == loop.best_excess && objective_now < loop.best_objective)) {
-    current_poses(world, loop.best);
+    current_poses(world, bodies_, loop.best);
     loop.best_excess = positive_excess;
     loop.best_objective = objective_now;
   }
@@ -350,18 +384,18 @@ void PositionUpdate::take_step(World& world, const PositionTargets& targets, qp:
   qp_builder_.read_loads(result.y, pairs_);
   std::swap(loop.last_result, result);  // no copy: `result` is not used after the step
   loop.last_layout = qp_builder_.layout();
-  loop.history.push(world);
+  loop.history.push(world, bodies_);
   apply_step(world, targets, loop.last_result.x);
   loop.objective_before_step = objective_now;
   loop.last_feasible = true;
 }
 
-bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loop) {
+bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loop) const {
   // Infeasible (or the solver gave up): roll back one iterate, keeping S and C.
   loop.last_feasible = false;
   if (result.status != qp::Status::PrimalInfeasible) ++loop.stats.warnings;
   if (!loop.history.empty()) {
-    restore(world, loop.history.back());
+    restore(world, bodies_, loop.history.back());
     loop.history.pop_back();
     ++loop.stats.rollbacks;
   } else if (!loop.elastic) {
@@ -380,7 +414,7 @@ PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& 
     stats.hit_iteration_cap = true;
     ++stats.warnings;
     if (loop.excess > 0.0 && loop.best_excess < loop.excess) {
-      restore(world, loop.best);
+      restore(world, bodies_, loop.best);
       find_pairs(world, targets, loop);
     }
   }
@@ -390,12 +424,17 @@ PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& 
     stats.critical_vertices += static_cast<int>(p.critical_a.size() + p.critical_b.size());
     stats.max_overlap = std::max(stats.max_overlap, -p.plane.distance);
   }
-  stats.objective = objective(world, targets);
+  stats.objective = objective(world, targets, bodies_);
   return stats;
 }
 
 const std::vector<collision::Contact>& PositionUpdate::find_current_contacts(const World& world) {
   clear_pairs();
+  all_dynamic(world, all_bodies_);
+  bodies_ = all_bodies_;
+  joints_ = world.joints;
+  scope_.clear();  // all
+  for (size_t i = 0; i < world.bodies.size(); ++i) scope_.push_back(static_cast<int>(i));
   no_reach_.assign(world.bodies.size(), BodyReach{});
   double excess = 0.0;
   detect(world, no_reach_, excess);
@@ -405,7 +444,7 @@ const std::vector<collision::Contact>& PositionUpdate::find_current_contacts(con
 const std::vector<collision::Contact>& PositionUpdate::find_contacts(const World& world) {
   contacts_.clear();
   poses_.resize(world.bodies.size());
-  for (size_t i = 0; i < world.bodies.size(); ++i) poses_[i] = world.bodies[i].pose();
+  for (int i : scope_) poses_[static_cast<size_t>(i)] = world.bodies[static_cast<size_t>(i)].pose();
   for (const ClosePair& pair : pairs_) {
     const collision::PartPair& pp = pair.parts;
     collision::find_contact_points(collision::place(world, poses_, pp.body_a, pp.part_a),
