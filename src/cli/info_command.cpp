@@ -46,6 +46,7 @@ nlohmann::ordered_json info_json(const World& w, const std::vector<SceneWarning>
       {"qp_backend", v.qp_backend},
       {"look_ahead", v.look_ahead},
       {"active_set_guess", v.active_set_guess},
+      {"warm_start_frames", v.warm_start_frames},
       {"hybrid", {{"c_max", v.hybrid_max_collisions}, {"v_min", v.hybrid_min_velocity}}}};
   nlohmann::ordered_json out = {{"file", path},
                         {"name", w.name},

@@ -163,7 +163,7 @@ class SceneReader {
                          {"objective", "close_distance", "slab_width", "rotation_bound", "overlap_tolerance",
                           "contact_tolerance", "improvement_tolerance", "max_position_iterations",
                           "acceleration_iterations", "restitution_threshold", "qp_backend", "hybrid", "look_ahead",
-                          "active_set_guess"});
+                          "active_set_guess", "warm_start_frames"});
     if (const std::optional<int> objective = o.choice("objective", {"diameter", "mass"}, false)) {
       v.objective = *objective == 0 ? PositionObjective::kDiameterWeighted : PositionObjective::kMassWeighted;
     }
@@ -175,6 +175,7 @@ class SceneReader {
     }
     v.look_ahead = o.bool_or("look_ahead", v.look_ahead);
     v.active_set_guess = o.bool_or("active_set_guess", v.active_set_guess);
+    v.warm_start_frames = o.bool_or("warm_start_frames", v.warm_start_frames);
     v.overlap_tolerance = o.number_or("overlap_tolerance", v.overlap_tolerance, Range::kNonNegative);
     v.contact_tolerance = o.number_or("contact_tolerance", v.contact_tolerance, Range::kPositive);
     v.improvement_tolerance = o.number_or("improvement_tolerance", v.improvement_tolerance, Range::kPositive);

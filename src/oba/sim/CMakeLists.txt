@@ -3,6 +3,9 @@ add_library(oba_sim STATIC
   position_qp.cpp
   position_update.cpp
   stage_qp.cpp
+  contact_warm_start.cpp
+  pair_warm_start.cpp
+  friction_cone.cpp
   response_bodies.cpp
   momentum_update.cpp
   acceleration_update.cpp

@@ -76,6 +76,7 @@ void AccelerationUpdate::build(const World& world, std::span<const collision::Co
 
   contact_var_.clear();
   cone_row_.clear();
+  blocks_.clear();
   for (size_t i = 0; i < contacts.size(); ++i) {
     const collision::Contact& c = contacts[i];
     const int av = builder_.add_variable();
@@ -102,6 +103,7 @@ void AccelerationUpdate::build(const World& world, std::span<const collision::Co
       const int cone = builder_.add_row(0.0, qp::kInfinity);  // (22)
       for (int k = 0; k < 3; ++k) builder_.add_coefficient(cone, av + k, c.n[k]);
     }
+    blocks_.push_back({av, 3, row, builder_.num_rows() - row});
   }
 
   // Joints: (a_b + α_b × r_b + extra_b) − (a_a + α_a × r_a + extra_a) = 0.
@@ -168,8 +170,30 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
   StageQpOptions options;
   options.stage = QpStage::kAcceleration;
   options.pairs = static_cast<int>(contacts.size());
+  // The joint correction's call (no contacts) neither uses nor replaces the memory.
+  const bool remembers = world.settings.solver.warm_start_frames && !contacts.empty();
+  if (remembers && memory_.recall(world, contacts, blocks_, problem_.num_variables(), problem_.num_constraints(),
+                                  guess_x_, guess_y_, guess_z_) > 0) {
+    // A resting contact sits at its tip with all eight cone rows tight:
+    // its remembered force goes on three of them (friction_cone.h), and
+    // the guessed a(q) just inside its cone, so that polish_guess reads the
+    // rows by their multipliers alone, not by the rounding of a slack of 0.
+    for (size_t i = 0; i < contacts.size(); ++i) {
+      if (cone_row_[i] < 0) continue;
+      const double inside = kTightTolerance * (tips_[i].norm() + world.settings.gravity.norm());
+      guess_x_.segment<3>(contact_var_[i]) = tips_[i] + inside * contacts[i].n;
+      double weight[8];
+      for (int h = 0; h < 8; ++h) weight[h] = guess_y_[cone_row_[i] + h];
+      if (!sparsify_octagon_weights(weight)) continue;
+      for (int h = 0; h < 8; ++h) guess_y_[cone_row_[i] + h] = weight[h];
+    }
+    options.guess_x = &guess_x_;
+    options.guess_y = &guess_y_;
+    options.guess_z = &guess_z_;
+  }
   for (int it = 0; it < iterations; ++it) {
     if (it > 0) {
+      options.guess_x = options.guess_y = options.guess_z = nullptr;
       options.warm_x = &solved_result.x;
       options.warm_y = &solved_result.y;
       options.warm_z = &solved_result.z;
@@ -209,6 +233,7 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     stats.side_cases = side_cases;
     if (side_cases == 0 || !moved) break;
   }
+  if (solved && remembers) memory_.remember(world, contacts, blocks_, solved_result);
   if (solved) {
     for (int b : bodies_.bodies()) {
       Body& body = world.bodies[static_cast<size_t>(b)];

@@ -20,7 +20,10 @@
 // again, at most `acceleration_iterations` times (20 by default; the paper
 // used 3), until no side case is left or no tip moved by more than the
 // tolerance of the tight/slack test. The QP is built once per call: re-solves
-// rewrite the moved cones' row bounds and start from the previous solution.
+// rewrite the moved cones' row bounds and start from the previous solution's
+// active set (qp::polish_guess), then its interior point. The first solve
+// of a frame starts from the last frame's solution, carried per contact
+// (contact_warm_start.h).
 //
 // α is the angular acceleration due to contact torques, τ = I α: the
 // torque-free part of the rotation (the tumbling of an asymmetric body) is
@@ -33,6 +36,7 @@
 
 #include "oba/qp/problem_builder.h"
 #include "oba/qp/solver.h"
+#include "oba/sim/contact_warm_start.h"
 #include "oba/sim/friction_cone.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/response_bodies.h"
@@ -65,6 +69,10 @@ class AccelerationUpdate {
   // Records every QP solved from now on into `log` (nullptr: none).
   void set_log(QpLog* log) { log_ = log; }
 
+  // Forgets the last frame's solution (the warm start of the next frame's
+  // first QP), as a fresh simulation would have it.
+  void reset_warm_start() { memory_.clear(); }
+
  private:
   void build(const World& world, std::span<const collision::Contact> contacts);
 
@@ -79,6 +87,9 @@ class AccelerationUpdate {
   std::vector<double> friction_;   // μ per contact
   std::vector<int> contact_var_;   // first variable of a(q) per contact
   std::vector<int> cone_row_;      // first of the 8 cone rows per contact, -1 if frictionless
+  std::vector<ContactBlock> blocks_;  // a(q) and its rows (21), cone per contact
+  ContactWarmStart memory_;           // the last frame's solution, per contact
+  Eigen::VectorXd guess_x_, guess_y_, guess_z_;
   std::vector<Vec3> contact_accel_;
 };
 

@@ -96,6 +96,7 @@ bool MomentumUpdate::build(const World& world, std::span<const collision::Contac
   };
 
   impulse_var_.clear();
+  blocks_.clear();
   for (size_t i = 0; i < contacts.size(); ++i) {
     const collision::Contact& c = contacts[i];
     const Body* ba = c.body_a >= 0 ? &world.bodies[static_cast<size_t>(c.body_a)] : nullptr;
@@ -112,6 +113,7 @@ bool MomentumUpdate::build(const World& world, std::span<const collision::Contac
     builder_.add_variable();
     builder_.add_variable();
     impulse_var_.push_back(jv);
+    const int first_row = builder_.num_rows();
     const double v_lower = vm >= 0.0 ? 0.0 : -eps * vm;
     const int vplus = builder_.add_variable(bounce == Bounce::kSoft ? -qp::kInfinity : v_lower, qp::kInfinity);
     if (bounce == Bounce::kSoft) {
@@ -147,6 +149,7 @@ bool MomentumUpdate::build(const World& world, std::span<const collision::Contac
         for (int k = 0; k < 3; ++k) builder_.add_coefficient(r, jv + k, dirs[d][k]);
       }
     }
+    blocks_.push_back({jv, builder_.num_variables() - jv, first_row, builder_.num_rows() - first_row});
   }
 
   // Joints: an attachment impulse that leaves the common point with zero
@@ -197,11 +200,19 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
   StageQpOptions options;
   options.stage = QpStage::kMomentum;
   options.pairs = static_cast<int>(contacts.size());
+  const bool remembers = world.settings.solver.warm_start_frames;
   bool bounced = true;
   for (Bounce bounce : {Bounce::kRestitution, Bounce::kPlastic, Bounce::kFrictionless, Bounce::kSoft}) {
     // Without a bounce the plastic QP is the one just solved.
     if (bounce == Bounce::kPlastic && !bounced) continue;
     bounced = build(world, contacts, joints, bounce);
+    const bool first = bounce == Bounce::kRestitution;
+    const bool guessed = first && remembers &&
+                         memory_.recall(world, contacts, blocks_, problem_.num_variables(),
+                                        problem_.num_constraints(), guess_x_, guess_y_, guess_z_) > 0;
+    options.guess_x = guessed ? &guess_x_ : nullptr;
+    options.guess_y = guessed ? &guess_y_ : nullptr;
+    options.guess_z = guessed ? &guess_z_ : nullptr;
     // The reference backend comes before a weaker bounce law (stage_qp.h).
     stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
     if (!stage_failed(result)) {
@@ -215,6 +226,7 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
     }
     ++stats.warnings;
   }
+  if (remembers) memory_.remember(world, contacts, blocks_, result);
   if (!stage_failed(result)) {
     for (int b : bodies_.bodies()) {
       Body& body = world.bodies[static_cast<size_t>(b)];

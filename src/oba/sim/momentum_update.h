@@ -30,6 +30,10 @@
 // cannot recede from both), the QP is solved again with ε = 0, then with the
 // bounce rows made soft by a steeply penalised slack, and the fallback is
 // counted as a warning.
+//
+// The first QP of a frame is first tried from the last frame's solution,
+// carried per contact (contact_warm_start.h): at rest the same contacts
+// stop with v⁺ = 0 frame after frame.
 #pragma once
 
 #include <memory>
@@ -38,6 +42,7 @@
 
 #include "oba/qp/problem_builder.h"
 #include "oba/qp/solver.h"
+#include "oba/sim/contact_warm_start.h"
 #include "oba/sim/friction_cone.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/response_bodies.h"
@@ -75,6 +80,10 @@ class MomentumUpdate {
   // Records every QP solved from now on into `log` (nullptr: none).
   void set_log(QpLog* log) { log_ = log; }
 
+  // Forgets the last frame's solution (the warm start of the next frame's
+  // first QP), as a fresh simulation would have it.
+  void reset_warm_start() { memory_.clear(); }
+
  private:
   enum class Bounce { kRestitution, kPlastic, kFrictionless, kSoft };
   // Builds the QP of `bounce`; returns whether some contact bounces (ε > 0).
@@ -90,6 +99,9 @@ class MomentumUpdate {
   std::vector<double> v_minus_;
   std::vector<Vec3> impulses_;
   std::vector<int> impulse_var_;  // first of the three impulse variables of each contact
+  std::vector<ContactBlock> blocks_;  // j, v⁺ and their rows, per contact
+  ContactWarmStart memory_;           // the last frame's solution, per contact
+  Eigen::VectorXd guess_x_, guess_y_, guess_z_;
 };
 
 }  // namespace oba

@@ -173,7 +173,7 @@ struct PositionUpdate::Loop {
   double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
   qp::Result last_result;   // the last successful QP and its layout, for polish_guess
   PositionQp::Layout last_layout;
-  Eigen::VectorXd guess_y, guess_z;
+  Eigen::VectorXd guess_x, guess_y, guess_z;
 };
 
 PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& targets) {
@@ -202,7 +202,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       break;
     }
     qp::Result result;
-    solve_step(s.active_set_guess, loop, result);
+    solve_step(s, loop, result);
     ++loop.stats.iterations;
     if (!stage_failed(result)) {
       take_step(world, targets, result, objective_now, loop);
@@ -238,34 +238,37 @@ bool PositionUpdate::has_converged(const Loop& loop, int added, double objective
   return loop.last_feasible && added == 0 && loop.excess <= 0.0 && unchanged;
 }
 
-void PositionUpdate::solve_step(bool active_set_guess, Loop& loop, qp::Result& result) {
+void PositionUpdate::solve_step(const SolverSettings& settings, Loop& loop, qp::Result& result) {
   // The last QP's duals, carried to this QP's rows (new pairs and critical
   // vertices get none) and read at x = 0, where this QP starts, usually
   // name its active set, or come within a few rows of it: polish_guess
-  // then replaces the interior-point solve by a few factorisations. The
-  // tail of a pressed pile, where each QP moves the bodies a little less,
-  // is made of such QPs (docs/position-update.md).
-  const bool guessed =
-      active_set_guess && loop.last_feasible && loop.last_result.x.size() > 0 &&
-      qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z, loop.guess_y,
-                              loop.guess_z) &&
-      qp::polish_guess(problem_, Eigen::VectorXd::Zero(problem_.num_variables()), loop.guess_y, loop.guess_z,
-                       result);
-  const int pairs = static_cast<int>(pairs_.size());
-  if (guessed) {
-    ++loop.stats.qps;
-    if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, pairs, result);
-    return;
-  }
+  // (stage_qp.h's guess) then replaces the interior-point solve by a few
+  // factorisations. The tail of a pressed pile, where each QP moves the
+  // bodies a little less, is made of such QPs (docs/position-update.md).
+  // The first QP of a frame takes the last frame's last QP's duals, by pair
+  // and vertex (pair_warm_start.h): a pile at rest presses on the same
+  // vertices frame after frame.
+  const bool within = settings.active_set_guess && loop.last_feasible && loop.last_result.x.size() > 0 &&
+                      qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z,
+                                              loop.guess_y, loop.guess_z);
+  const bool across = !within && settings.warm_start_frames && loop.stats.iterations == 0 &&
+                      memory_.recall(qp_builder_.layout(), pairs_, problem_.num_variables(),
+                                     problem_.num_constraints(), loop.guess_y, loop.guess_z) > 0;
   // The interior-point method can stall on a degenerate QP, as on the
   // response stages' (stage_qp.h): the reference backend gets a try, on QPs
   // small enough for it, unless the QP is proven infeasible, which the loop
   // answers by rolling back.
   StageQpOptions options;
   options.stage = QpStage::kPosition;
-  options.pairs = pairs;
+  options.pairs = static_cast<int>(pairs_.size());
   options.stalled_gap = kStalledGap;
   options.infeasibility_is_final = true;
+  if (within || across) {
+    loop.guess_x.setZero(problem_.num_variables());
+    options.guess_x = &loop.guess_x;
+    options.guess_y = &loop.guess_y;
+    options.guess_z = &loop.guess_z;
+  }
   loop.stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
 }
 
@@ -300,6 +303,11 @@ bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loo
 PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& targets, bool converged,
                                            Loop& loop) {
   PositionUpdateStats& stats = loop.stats;
+  if (world.settings.solver.warm_start_frames && loop.last_result.x.size() > 0) {
+    memory_.remember(loop.last_layout, pairs_, loop.last_result);
+  } else {
+    memory_.clear();
+  }
   if (!converged) {
     stats.hit_iteration_cap = true;
     ++stats.warnings;

@@ -42,6 +42,7 @@
 #include "oba/collision/critical_vertices.h"
 #include "oba/qp/solver.h"
 #include "oba/sim/close_pair.h"
+#include "oba/sim/pair_warm_start.h"
 #include "oba/sim/position_qp.h"
 #include "oba/sim/qp_log.h"
 #include "oba/world/world.h"
@@ -82,8 +83,12 @@ class PositionUpdate {
   void set_log(QpLog* log) { log_ = log; }
 
   // Forgets what the narrow phase remembers between frames (witness
-  // simplices, separating axes), as a fresh simulation would have it.
-  void reset_caches() { detector_ = collision::CollisionDetector(); }
+  // simplices, separating axes) and the last frame's multipliers, as a
+  // fresh simulation would have it.
+  void reset_caches() {
+    detector_ = collision::CollisionDetector();
+    memory_.clear();
+  }
 
   // The close pairs S of the last run with their planes at the final positions.
   const std::vector<ClosePair>& close_pairs() const { return pairs_; }
@@ -112,8 +117,9 @@ class PositionUpdate {
   static void remember_best(const World& world, double objective_now, Loop& loop);
   // The stopping rule: feasible, no new critical vertex, no overlap, and the objective unchanged.
   static bool has_converged(const Loop& loop, int added, double objective_now, double improvement_tolerance);
-  // The QP of problem_: from the last QP's active set, or by the stage-QP driver.
-  void solve_step(bool active_set_guess, Loop& loop, qp::Result& result);
+  // The QP of problem_: from the last QP's active set (within the frame, or
+  // the last frame's for the first QP), or by the stage-QP driver.
+  void solve_step(const SolverSettings& settings, Loop& loop, qp::Result& result);
   // Moves the bodies by a solved QP's step.
   void take_step(World& world, const PositionTargets& targets, const qp::Result& result, double objective_now,
                  Loop& loop);
@@ -133,6 +139,7 @@ class PositionUpdate {
   std::map<collision::PartPair, int> index_;  // S by parts
   std::vector<Pose> poses_;
   std::vector<collision::Contact> contacts_;
+  PairWarmStart memory_;  // the last frame's last QP, for the next frame's first
   QpLog* log_ = nullptr;
 };
 

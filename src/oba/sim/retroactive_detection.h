@@ -112,7 +112,10 @@ class RetroactiveDetection {
 
   // Forgets the parts and pairs kept from earlier frames (bodies were added
   // or removed); the next run builds them anew.
-  void reset() { layout_.clear(); }
+  void reset() {
+    layout_.clear();
+    momentum_.reset_warm_start();
+  }
 
   void set_log(QpLog* log) { momentum_.set_log(log); }
 

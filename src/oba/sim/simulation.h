@@ -49,6 +49,8 @@ class Simulation {
   // (what a resumed run does).
   void reset_caches() {
     position_.reset_caches();
+    momentum_.reset_warm_start();
+    acceleration_.reset_warm_start();
     retroactive_.reset();
   }
 

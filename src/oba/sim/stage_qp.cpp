@@ -10,6 +10,11 @@ int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, Qp
     ++qps;
     if (log != nullptr) log->add(options.stage, problem, options.pairs, result);
   };
+  if (options.guess_x != nullptr &&
+      qp::polish_guess(problem, *options.guess_x, *options.guess_y, *options.guess_z, result)) {
+    if (log != nullptr) log->add(options.stage, problem, options.pairs, result);
+    return 1;
+  }
   const bool warm = options.warm_x != nullptr;
   if (warm) solver.set_warm_start(*options.warm_x, *options.warm_y, *options.warm_z);
   solve_with(solver);

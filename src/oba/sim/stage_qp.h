@@ -119,13 +119,21 @@ struct StageQpOptions {
   const Eigen::VectorXd* warm_x = nullptr;
   const Eigen::VectorXd* warm_y = nullptr;
   const Eigen::VectorXd* warm_z = nullptr;
+  // A guess of the optimum (x, y, z; null: none), tried before any solve by
+  // qp::polish_guess, which takes it only when the active set it names
+  // gives a point that meets every constraint and dual sign exactly (then
+  // the QP costs a few factorisations; the log shows it with 0 iterations).
+  // A wrong guess costs those factorisations and changes nothing.
+  const Eigen::VectorXd* guess_x = nullptr;
+  const Eigen::VectorXd* guess_y = nullptr;
+  const Eigen::VectorXd* guess_z = nullptr;
   // Whether a proven infeasibility is the answer (the position update rolls
   // back on it) rather than a failure for Clp to retry.
   bool infeasibility_is_final = false;
 };
 
-// The one driver of every stage QP: solve_polished by `solver` (warm, then
-// cold if that fails), then, if the QP is still unsolved and small enough
+// The one driver of every stage QP: the guess if it checks out, else
+// solve_polished by `solver` (warm, then cold if that fails), then, if the QP is still unsolved and small enough
 // (fallback_worthwhile), by the reference backend made in `fallback` on
 // first need. Each solve is logged to `log` (when set) and counted: the
 // return value is the number of QPs solved, which the stage adds to the

@@ -31,6 +31,12 @@ struct SolverSettings {
   // only where that fails (docs/position-update.md). Off, every QP goes to
   // the solver; the positions agree to the QP tolerances.
   bool active_set_guess = true;
+  // Whether the first QP of each stage in a frame is first tried from the
+  // last frame's active set and multipliers, carried by pair and contact
+  // identity (qp::polish_guess, sim/contact_warm_start.h,
+  // docs/position-update.md). Off, every frame starts cold; the results
+  // agree to the QP tolerances.
+  bool warm_start_frames = true;
   // Per-iteration bound on each coordinate of Δr (section 3.1.6), radians.
   double rotation_bound = 0.1;
   // Overlap allowed after the position update, relative to the smaller diameter.

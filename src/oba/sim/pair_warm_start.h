@@ -1,0 +1,55 @@
+// The position update's warm start across frames (issue #18): the
+// multipliers of the last frame's last QP, remembered per close pair and
+// critical vertex, as the guess for the first QP of the next frame, which
+// qp::polish_guess takes only when it checks out exactly.
+//
+// Within a frame the pairs S and vertices C only grow, so a later QP finds
+// an earlier one's rows by position (PositionQp::carry_duals). Across
+// frames S and C start again, and the QP may hold one island's pairs or the
+// world's, so a row is known by what it constrains: its pair of parts
+// (collision::PartPair, global body ids), its side and its vertex id; a
+// plane's tilt bounds by the pair, a body's rotation bounds by the body.
+// What the last frame did not have gets 0.
+#pragma once
+
+#include <map>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "oba/qp/solver.h"
+#include "oba/sim/close_pair.h"
+#include "oba/sim/position_qp.h"
+
+namespace oba {
+
+class PairWarmStart {
+ public:
+  // Replaces the memory by the multipliers of `result`, a QP built with
+  // `layout` for the first layout.pair_var.size() pairs of `pairs`. An
+  // elastic QP leaves the memory empty.
+  void remember(const PositionQp::Layout& layout, std::span<const ClosePair> pairs, const qp::Result& result);
+
+  // The guess (y, z) for a QP of n variables and m rows built with `layout`
+  // for `pairs`; returns how many of its vertex rows got a remembered
+  // multiplier (0: nothing to try; y, z untouched).
+  int recall(const PositionQp::Layout& layout, std::span<const ClosePair> pairs, int n, int m, Eigen::VectorXd& y,
+             Eigen::VectorXd& z) const;
+
+  void clear() {
+    pairs_.clear();
+    turns_.clear();
+  }
+
+ private:
+  struct Entry {
+    std::vector<std::pair<int, double>> rows_a, rows_b;  // vertex id, multiplier
+    double tilt_z[2] = {0.0, 0.0};                       // δx, δy bounds
+  };
+  std::map<collision::PartPair, Entry> pairs_;
+  std::map<int, Vec3> turns_;  // body → multipliers of its Δr bounds
+};
+
+}  // namespace oba
