@@ -1,3 +1,7 @@
+oba_add_test(sim_warm_start_tests
+  SOURCES warm_start_test.cpp
+  LIBS oba_sim)
+
 oba_add_test(sim_tests
   SOURCES
     free_flight_test.cpp

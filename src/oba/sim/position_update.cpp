@@ -65,7 +65,8 @@ void restore(World& world, const std::vector<Pose>& p) {
 
 PositionUpdate::PositionUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
 
-PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver) : solver_(std::move(solver)) {}
+PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver, std::unique_ptr<qp::Solver> fallback)
+    : solver_(std::move(solver)), fallback_(std::move(fallback)) {}
 
 double PositionUpdate::objective(const World& world, const PositionTargets& targets) {
   double total = 0.0;
@@ -208,7 +209,15 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       take_step(world, targets, result, objective_now, loop);
       continue;
     }
-    if (!roll_back(world, result, loop)) break;
+    if (result.status != qp::Status::PrimalInfeasible) {
+      // Unsolved, not infeasible: stepping back or going elastic would
+      // answer a question the solver never asked.
+      ++loop.stats.warnings;
+      if (!feasible_point(problem_, result)) break;
+      take_step(world, targets, result, objective_now, loop);
+      continue;
+    }
+    if (!roll_back(world, loop)) break;
   }
   return finish(world, targets, converged, loop);
 }
@@ -283,10 +292,15 @@ void PositionUpdate::take_step(World& world, const PositionTargets& targets, con
   loop.last_feasible = true;
 }
 
-bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loop) {
-  // Infeasible (or the solver gave up): roll back one iterate, keeping S and C.
+bool PositionUpdate::feasible_point(const qp::Problem& problem, const qp::Result& result) {
+  if (result.x.size() != problem.num_variables() || !result.x.allFinite()) return false;
+  const qp::Residuals r = qp::compute_residuals(problem, result.x, result.y, result.z);
+  return r.primal_relative <= qp::Settings().eps_primal;
+}
+
+bool PositionUpdate::roll_back(World& world, Loop& loop) {
+  // Infeasible: roll back one iterate, keeping S and C.
   loop.last_feasible = false;
-  if (result.status != qp::Status::PrimalInfeasible) ++loop.stats.warnings;
   if (!loop.history.empty()) {
     restore(world, loop.history.back());
     loop.history.pop_back();

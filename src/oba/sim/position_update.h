@@ -26,7 +26,11 @@
 //   improvement_tolerance (relative) since the previous iteration. It gives up
 //   after max_position_iterations QPs, restoring the least-overlapping
 //   iterate and counting a warning.
-// - Rollback pops one iterate; an infeasible QP at the frame's starting
+// - A QP the solver leaves unsolved (iteration limit, numerical failure)
+//   after the stage-QP driver's retries is not infeasible: the loop steps
+//   to the solver's last iterate if that is feasible, else stops where it
+//   is, with a warning; it never rolls back or goes elastic for it.
+// - Rollback (after a proven infeasibility) pops one iterate; an infeasible QP at the frame's starting
 //   positions (possible only when animated bodies moved into others) switches
 //   to the elastic QP, which trades overlap for distance at a steep price
 //   and always has a solution: a crushed body survives, overlapping as
@@ -72,8 +76,10 @@ struct PositionUpdateStats {
 class PositionUpdate {
  public:
   explicit PositionUpdate(qp::Backend backend);
-  // With a solver of the caller's (tests force infeasible QPs this way).
-  explicit PositionUpdate(std::unique_ptr<qp::Solver> solver);
+  // With a solver of the caller's (tests force infeasible QPs this way),
+  // and optionally the fallback for QPs it leaves unsolved (null: Clp,
+  // stage_qp.h's fallback_solver).
+  explicit PositionUpdate(std::unique_ptr<qp::Solver> solver, std::unique_ptr<qp::Solver> fallback = nullptr);
 
   // Moves the dynamic bodies of `world` from their current poses towards
   // `targets` (one pose per body; only dynamic bodies' are read).
@@ -123,8 +129,14 @@ class PositionUpdate {
   // Moves the bodies by a solved QP's step.
   void take_step(World& world, const PositionTargets& targets, const qp::Result& result, double objective_now,
                  Loop& loop);
-  // After a failed QP: back one iterate, or on to the elastic QP; false when even that failed.
-  static bool roll_back(World& world, const qp::Result& result, Loop& loop);
+  // After an unsolved QP (an iteration limit or a numerical failure, which
+  // prove nothing about feasibility): whether the solver's last iterate
+  // meets every row to the QP layer's default accuracy, so that the loop
+  // may step to it and go on from the fresh geometry it finds there.
+  // Otherwise the loop stops at the current iterate, its last feasible one.
+  static bool feasible_point(const qp::Problem& problem, const qp::Result& result);
+  // After an infeasible QP: back one iterate, or on to the elastic QP; false when even that failed.
+  static bool roll_back(World& world, Loop& loop);
   // After the loop: the best iterate if it stopped at its cap, and the statistics.
   PositionUpdateStats finish(World& world, const PositionTargets& targets, bool converged, Loop& loop);
 

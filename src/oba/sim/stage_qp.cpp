@@ -20,7 +20,14 @@ int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, Qp
   solve_with(solver);
   if (stage_failed(result) && warm) solve_with(solver);
   const bool final_answer = options.infeasibility_is_final && result.status == qp::Status::PrimalInfeasible;
-  if (stage_failed(result) && !final_answer && fallback_worthwhile(problem)) solve_with(fallback_solver(fallback));
+  if (stage_failed(result) && !final_answer && fallback_worthwhile(problem)) {
+    // A fallback that neither solves nor proves infeasibility leaves the
+    // interior-point method's last iterate as the answer: the position
+    // update may still step to it (PositionUpdate::feasible_point).
+    qp::Result primary = std::move(result);
+    solve_with(fallback_solver(fallback));
+    if (stage_failed(result) && result.status != qp::Status::PrimalInfeasible) result = std::move(primary);
+  }
   return qps;
 }
 

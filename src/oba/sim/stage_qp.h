@@ -63,7 +63,8 @@ inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem,
     // meets the QP layer's default accuracy.
     const qp::Settings usual;
     const qp::Residuals& r = result.residuals;
-    const bool accurate = r.primal_relative <= usual.eps_primal && r.dual_relative <= usual.eps_dual &&
+    const bool accurate = result.x.size() == problem.num_variables() && r.primal_relative <= usual.eps_primal &&
+                          r.dual_relative <= usual.eps_dual &&
                           r.gap_relative <= std::max(usual.eps_gap, stalled_gap);
     result.status = qp::Status::Optimal;
     if (!qp::polish(problem, result) && !accurate) result.status = qp::Status::IterationLimit;
@@ -137,7 +138,8 @@ struct StageQpOptions {
 // (fallback_worthwhile), by the reference backend made in `fallback` on
 // first need. Each solve is logged to `log` (when set) and counted: the
 // return value is the number of QPs solved, which the stage adds to the
-// frame statistics. `result` is the last solve's.
+// frame statistics. `result` is the last solve's, except that a fallback
+// that fails without proving infeasibility leaves the solver's.
 int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, QpLog* log,
                    const qp::Problem& problem, const StageQpOptions& options, qp::Result& result);
 
