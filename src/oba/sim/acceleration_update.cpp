@@ -172,8 +172,10 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
   options.pairs = static_cast<int>(contacts.size());
   // The joint correction's call (no contacts) neither uses nor replaces the memory.
   const bool remembers = world.settings.solver.warm_start_frames && !contacts.empty();
-  if (remembers && memory_.recall(world, contacts, blocks_, problem_.num_variables(), problem_.num_constraints(),
-                                  guess_x_, guess_y_, guess_z_) > 0) {
+  const bool guessed = remembers && memory_.backoff.should_try() &&
+                       memory_.recall(world, contacts, blocks_, problem_.num_variables(), problem_.num_constraints(),
+                                      guess_x_, guess_y_, guess_z_) > 0;
+  if (guessed) {
     // A resting contact sits at its tip with all eight cone rows tight:
     // its remembered force goes on three of them (friction_cone.h), and
     // the guessed a(q) just inside its cone, so that polish_guess reads the
@@ -201,6 +203,7 @@ AccelerationUpdateStats AccelerationUpdate::apply(World& world, std::span<const 
     // Rather than leave the bodies in free fall, the chain ends with the
     // reference backend (stage_qp.h).
     stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
+    if (it == 0 && guessed) memory_.backoff.record(guess_taken(result));
     if (stage_failed(result)) {
       ++stats.warnings;
       break;

@@ -25,6 +25,7 @@
 #include "oba/collision/broad_phase.h"
 #include "oba/collision/contact_points.h"
 #include "oba/qp/solver.h"
+#include "oba/sim/stage_qp.h"
 #include "oba/world/world.h"
 
 namespace oba {
@@ -54,7 +55,13 @@ class ContactWarmStart {
   int recall(const World& world, std::span<const collision::Contact> contacts, std::span<const ContactBlock> blocks,
              int n, int m, Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z) const;
 
-  void clear() { memory_.clear(); }
+  void clear() {
+    memory_.clear();
+    backoff.reset();
+  }
+
+  // When the stage tries recall's guess (stage_qp.h).
+  GuessBackoff backoff;
 
  private:
   struct Entry {

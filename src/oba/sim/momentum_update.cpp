@@ -207,7 +207,7 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
     if (bounce == Bounce::kPlastic && !bounced) continue;
     bounced = build(world, contacts, joints, bounce);
     const bool first = bounce == Bounce::kRestitution;
-    const bool guessed = first && remembers &&
+    const bool guessed = first && remembers && memory_.backoff.should_try() &&
                          memory_.recall(world, contacts, blocks_, problem_.num_variables(),
                                         problem_.num_constraints(), guess_x_, guess_y_, guess_z_) > 0;
     options.guess_x = guessed ? &guess_x_ : nullptr;
@@ -215,6 +215,7 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
     options.guess_z = guessed ? &guess_z_ : nullptr;
     // The reference backend comes before a weaker bounce law (stage_qp.h).
     stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
+    if (guessed) memory_.backoff.record(guess_taken(result));
     if (!stage_failed(result)) {
       const double after = 0.5 * result.x.dot(problem_.P.selfadjointView<Eigen::Upper>() * result.x);
       if (bounce == Bounce::kFrictionless || bounce == Bounce::kSoft ||

@@ -13,7 +13,8 @@ int rows_b_of(const PositionQp::Layout& layout, size_t k) {
 
 void PairWarmStart::remember(const PositionQp::Layout& layout, std::span<const ClosePair> pairs,
                              const qp::Result& result) {
-  clear();
+  pairs_.clear();
+  turns_.clear();
   if (layout.elastic || result.status != qp::Status::Optimal) return;
   for (size_t k = 0; k < layout.pair_var.size() && k < pairs.size(); ++k) {
     const ClosePair& pair = pairs[k];

@@ -22,6 +22,7 @@
 #include "oba/qp/solver.h"
 #include "oba/sim/close_pair.h"
 #include "oba/sim/position_qp.h"
+#include "oba/sim/stage_qp.h"
 
 namespace oba {
 
@@ -41,7 +42,11 @@ class PairWarmStart {
   void clear() {
     pairs_.clear();
     turns_.clear();
+    backoff.reset();
   }
+
+  // When the position update tries recall's guess (stage_qp.h).
+  GuessBackoff backoff;
 
  private:
   struct Entry {

@@ -261,6 +261,7 @@ void PositionUpdate::solve_step(const SolverSettings& settings, Loop& loop, qp::
                       qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z,
                                               loop.guess_y, loop.guess_z);
   const bool across = !within && settings.warm_start_frames && loop.stats.iterations == 0 &&
+                      memory_.backoff.should_try() &&
                       memory_.recall(qp_builder_.layout(), pairs_, problem_.num_variables(),
                                      problem_.num_constraints(), loop.guess_y, loop.guess_z) > 0;
   // The interior-point method can stall on a degenerate QP, as on the
@@ -279,6 +280,7 @@ void PositionUpdate::solve_step(const SolverSettings& settings, Loop& loop, qp::
     options.guess_z = &loop.guess_z;
   }
   loop.stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
+  if (across) memory_.backoff.record(guess_taken(result));
 }
 
 void PositionUpdate::take_step(World& world, const PositionTargets& targets, const qp::Result& result,
@@ -320,7 +322,7 @@ PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& 
   if (world.settings.solver.warm_start_frames && loop.last_result.x.size() > 0) {
     memory_.remember(loop.last_layout, pairs_, loop.last_result);
   } else {
-    memory_.clear();
+    memory_.remember(loop.last_layout, {}, qp::Result{});  // nothing to carry
   }
   if (!converged) {
     stats.hit_iteration_cap = true;

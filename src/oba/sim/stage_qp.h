@@ -108,6 +108,33 @@ inline qp::Solver& fallback_solver(std::unique_ptr<qp::Solver>& fallback) {
   return *fallback;
 }
 
+// Whether a stage QP's answer is its guess's (polish_guess reports no
+// interior-point iterations; a solve has at least one).
+inline bool guess_taken(const qp::Result& r) { return r.status == qp::Status::Optimal && r.iterations == 0; }
+
+// How often a stage tries its guess from the last frame. While a pile
+// moves, the last frame's active set is rarely this frame's, and each
+// failed guess costs its factorisations: after a failure the stage skips
+// the next 1, 3, 7, then 15 frames' guesses; a guess taken resets the wait.
+// A pile at rest takes its guess every frame.
+class GuessBackoff {
+ public:
+  bool should_try() {
+    if (wait_ == 0) return true;
+    --wait_;
+    return false;
+  }
+  void record(bool taken) {
+    streak_ = taken ? 0 : std::min(2 * streak_ + 1, kLongestWait);
+    wait_ = streak_;
+  }
+  void reset() { streak_ = wait_ = 0; }
+
+ private:
+  static constexpr int kLongestWait = 15;
+  int streak_ = 0, wait_ = 0;
+};
+
 // How one stage QP goes through the chain of solve_stage_qp.
 struct StageQpOptions {
   QpStage stage = QpStage::kPosition;
