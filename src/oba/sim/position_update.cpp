@@ -123,8 +123,8 @@ struct PositionUpdate::Loop {
 PositionUpdate::PositionUpdate(qp::Backend backend)
     : solver_(qp::make_solver(backend, position_qp_settings())), loop_(std::make_unique<Loop>()) {}
 
-PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver)
-    : solver_(std::move(solver)), loop_(std::make_unique<Loop>()) {}
+PositionUpdate::PositionUpdate(std::unique_ptr<qp::Solver> solver, std::unique_ptr<qp::Solver> fallback)
+    : solver_(std::move(solver)), fallback_(std::move(fallback)), loop_(std::make_unique<Loop>()) {}
 
 PositionUpdate::~PositionUpdate() = default;
 PositionUpdate::PositionUpdate(PositionUpdate&&) noexcept = default;
@@ -308,13 +308,21 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       break;
     }
     qp::Result result;
-    solve_step(s.active_set_guess, loop, result);
+    solve_step(s, loop, result);
     ++loop.stats.iterations;
     if (!stage_failed(result)) {
       take_step(world, targets, result, objective_now, loop);
       continue;
     }
-    if (!roll_back(world, result, loop)) break;
+    if (result.status != qp::Status::PrimalInfeasible) {
+      // Unsolved, not infeasible: stepping back or going elastic would
+      // answer a question the solver never asked.
+      ++loop.stats.warnings;
+      if (!feasible_point(problem_, result)) break;
+      take_step(world, targets, result, objective_now, loop);
+      continue;
+    }
+    if (!roll_back(world, loop)) break;
   }
   return finish(world, targets, converged, loop);
 }
@@ -346,37 +354,42 @@ bool PositionUpdate::has_converged(const Loop& loop, int added, double objective
   return loop.last_feasible && added == 0 && loop.excess <= 0.0 && unchanged;
 }
 
-void PositionUpdate::solve_step(bool active_set_guess, Loop& loop, qp::Result& result) {
+void PositionUpdate::solve_step(const SolverSettings& settings, Loop& loop, qp::Result& result) {
   // The last QP's duals, carried to this QP's rows (new pairs and critical
   // vertices get none) and read at x = 0, where this QP starts, usually
   // name its active set, or come within a few rows of it: polish_guess
-  // then replaces the interior-point solve by a few factorisations. The
-  // tail of a pressed pile, where each QP moves the bodies a little less,
-  // is made of such QPs (docs/position-update.md).
-  // The guess lives in the heads of buffers that only grow (no allocation).
+  // (stage_qp.h's guess) then replaces the interior-point solve by a few
+  // factorisations. The tail of a pressed pile, where each QP moves the
+  // bodies a little less, is made of such QPs (docs/position-update.md).
+  // The first QP of a frame takes the last frame's last QP's duals, by pair
+  // and vertex (pair_warm_start.h): a pile at rest presses on the same
+  // vertices frame after frame. The guess lives in the heads of buffers
+  // that only grow (qp::grown_head).
   const Eigen::Index n = problem_.num_variables(), m = problem_.num_constraints();
-  const bool guessed =
-      active_set_guess && loop.last_feasible && loop.last_result.x.size() > 0 &&
-      qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z,
-                              qp::grown_head(loop.guess_y, m), qp::grown_head(loop.guess_z, n)) &&
-      qp::polish_guess(problem_, qp::grown_head(loop.guess_x, n).setZero(), loop.guess_y.head(m),
-                       loop.guess_z.head(n), result);
-  const int pairs = static_cast<int>(pairs_.size());
-  if (guessed) {
-    ++loop.stats.qps;
-    if (log_ != nullptr) log_->add(QpStage::kPosition, problem_, pairs, result);
-    return;
-  }
+  const bool within = settings.active_set_guess && loop.last_feasible && loop.last_result.x.size() > 0 &&
+                      qp_builder_.carry_duals(loop.last_layout, loop.last_result.y, loop.last_result.z,
+                                              qp::grown_head(loop.guess_y, m), qp::grown_head(loop.guess_z, n));
+  const bool across = !within && settings.warm_start_frames && loop.stats.iterations == 0 &&
+                      memory_.backoff.should_try() &&
+                      memory_.recall(qp_builder_.layout(), pairs_, static_cast<int>(n), static_cast<int>(m),
+                                     qp::grown_head(loop.guess_y, m), qp::grown_head(loop.guess_z, n)) > 0;
   // The interior-point method can stall on a degenerate QP, as on the
   // response stages' (stage_qp.h): the reference backend gets a try, on QPs
   // small enough for it, unless the QP is proven infeasible, which the loop
   // answers by rolling back.
   StageQpOptions options;
   options.stage = QpStage::kPosition;
-  options.pairs = pairs;
+  options.pairs = static_cast<int>(pairs_.size());
   options.stalled_gap = kStalledGap;
   options.infeasibility_is_final = true;
+  if (within || across) {
+    qp::grown_head(loop.guess_x, n).setZero();
+    options.guess_x = &loop.guess_x;
+    options.guess_y = &loop.guess_y;
+    options.guess_z = &loop.guess_z;
+  }
   loop.stats.qps += solve_stage_qp(*solver_, fallback_, log_, problem_, options, result);
+  if (across) memory_.backoff.record(guess_taken(result));
 }
 
 void PositionUpdate::take_step(World& world, const PositionTargets& targets, qp::Result& result,
@@ -390,10 +403,15 @@ void PositionUpdate::take_step(World& world, const PositionTargets& targets, qp:
   loop.last_feasible = true;
 }
 
-bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loop) const {
-  // Infeasible (or the solver gave up): roll back one iterate, keeping S and C.
+bool PositionUpdate::feasible_point(const qp::Problem& problem, const qp::Result& result) {
+  if (result.x.size() != problem.num_variables() || !result.x.allFinite()) return false;
+  const qp::Residuals r = qp::compute_residuals(problem, result.x, result.y, result.z);
+  return r.primal_relative <= qp::Settings().eps_primal;
+}
+
+bool PositionUpdate::roll_back(World& world, Loop& loop) const {
+  // Infeasible: roll back one iterate, keeping S and C.
   loop.last_feasible = false;
-  if (result.status != qp::Status::PrimalInfeasible) ++loop.stats.warnings;
   if (!loop.history.empty()) {
     restore(world, bodies_, loop.history.back());
     loop.history.pop_back();
@@ -410,6 +428,11 @@ bool PositionUpdate::roll_back(World& world, const qp::Result& result, Loop& loo
 PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& targets, bool converged,
                                            Loop& loop) {
   PositionUpdateStats& stats = loop.stats;
+  if (world.settings.solver.warm_start_frames && loop.last_result.x.size() > 0) {
+    memory_.remember(loop.last_layout, pairs_, loop.last_result);
+  } else {
+    memory_.remember(loop.last_layout, {}, qp::Result{});  // nothing to carry
+  }
   if (!converged) {
     stats.hit_iteration_cap = true;
     ++stats.warnings;

@@ -26,7 +26,11 @@
 //   improvement_tolerance (relative) since the previous iteration. It gives up
 //   after max_position_iterations QPs, restoring the least-overlapping
 //   iterate and counting a warning.
-// - Rollback pops one iterate; an infeasible QP at the frame's starting
+// - A QP the solver leaves unsolved (iteration limit, numerical failure)
+//   after the stage-QP driver's retries is not infeasible: the loop steps
+//   to the solver's last iterate if that is feasible, else stops where it
+//   is, with a warning; it never rolls back or goes elastic for it.
+// - Rollback (after a proven infeasibility) pops one iterate; an infeasible QP at the frame's starting
 //   positions (possible only when animated bodies moved into others) switches
 //   to the elastic QP, which trades overlap for distance at a steep price
 //   and always has a solution: a crushed body survives, overlapping as
@@ -42,6 +46,7 @@
 #include "oba/collision/critical_vertices.h"
 #include "oba/qp/solver.h"
 #include "oba/sim/close_pair.h"
+#include "oba/sim/pair_warm_start.h"
 #include "oba/sim/position_qp.h"
 #include "oba/sim/qp_log.h"
 #include "oba/world/world.h"
@@ -78,8 +83,10 @@ struct PositionUpdateStats {
 class PositionUpdate {
  public:
   explicit PositionUpdate(qp::Backend backend);
-  // With a solver of the caller's (tests force infeasible QPs this way).
-  explicit PositionUpdate(std::unique_ptr<qp::Solver> solver);
+  // With a solver of the caller's (tests force infeasible QPs this way),
+  // and optionally the fallback for QPs it leaves unsolved (null: Clp,
+  // stage_qp.h's fallback_solver).
+  explicit PositionUpdate(std::unique_ptr<qp::Solver> solver, std::unique_ptr<qp::Solver> fallback = nullptr);
   ~PositionUpdate();
   PositionUpdate(PositionUpdate&&) noexcept;
   PositionUpdate& operator=(PositionUpdate&&) noexcept;
@@ -97,8 +104,12 @@ class PositionUpdate {
   void set_log(QpLog* log) { log_ = log; }
 
   // Forgets what the narrow phase remembers between frames (witness
-  // simplices, separating axes), as a fresh simulation would have it.
-  void reset_caches() { detector_.forget_caches(); }
+  // simplices, separating axes) and the last frame's multipliers, as a
+  // fresh simulation would have it.
+  void reset_caches() {
+    detector_.forget_caches();
+    memory_.clear();
+  }
   // The narrow phase's per-pair caches, lent to and taken back from an
   // island's update (CollisionDetector::lend_caches).
   collision::CollisionDetector& detector() { return detector_; }
@@ -133,13 +144,20 @@ class PositionUpdate {
   void remember_best(const World& world, double objective_now, Loop& loop) const;
   // The stopping rule: feasible, no new critical vertex, no overlap, and the objective unchanged.
   static bool has_converged(const Loop& loop, int added, double objective_now, double improvement_tolerance);
-  // The QP of problem_: from the last QP's active set, or by the stage-QP driver.
-  void solve_step(bool active_set_guess, Loop& loop, qp::Result& result);
+  // The QP of problem_: from the last QP's active set (within the frame, or
+  // the last frame's for the first QP), or by the stage-QP driver.
+  void solve_step(const SolverSettings& settings, Loop& loop, qp::Result& result);
   // Moves the bodies by a solved QP's step and keeps `result` as the last QP (swapped in: no copy).
   void take_step(World& world, const PositionTargets& targets, qp::Result& result, double objective_now,
                  Loop& loop);
-  // After a failed QP: back one iterate, or on to the elastic QP; false when even that failed.
-  bool roll_back(World& world, const qp::Result& result, Loop& loop) const;
+  // After an unsolved QP (an iteration limit or a numerical failure, which
+  // prove nothing about feasibility): whether the solver's last iterate
+  // meets every row to the QP layer's default accuracy, so that the loop
+  // may step to it and go on from the fresh geometry it finds there.
+  // Otherwise the loop stops at the current iterate, its last feasible one.
+  static bool feasible_point(const qp::Problem& problem, const qp::Result& result);
+  // After an infeasible QP: back one iterate, or on to the elastic QP; false when even that failed.
+  bool roll_back(World& world, Loop& loop) const;
   // After the loop: the best iterate if it stopped at its cap, and the statistics.
   PositionUpdateStats finish(World& world, const PositionTargets& targets, bool converged, Loop& loop);
   // Empties S (pairs_ and its index), keeping the pairs' storage for the next ones.
@@ -171,6 +189,7 @@ class PositionUpdate {
   std::span<const Joint> joints_;
   std::vector<int> scope_, all_bodies_;
   std::vector<collision::Contact> contacts_;
+  PairWarmStart memory_;  // the last frame's last QP, for the next frame's first
   QpLog* log_ = nullptr;
 };
 

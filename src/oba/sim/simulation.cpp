@@ -70,6 +70,14 @@ void Simulation::wake_all() {
 
 void Simulation::reset_caches() {
   position_.reset_caches();
+  acceleration_.reset_warm_start();
+  for (auto* list : {&workers_, &spare_}) {
+    for (std::unique_ptr<Worker>& w : *list) {
+      w->position.reset_caches();
+      w->momentum.reset_warm_start();
+      w->acceleration.reset_warm_start();
+    }
+  }
   retroactive_.reset();
   links_ = collision::CollisionDetector();
   // The islands of the next frame link by the contacts of the world as it

@@ -75,7 +75,8 @@ inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem,
     // meets the QP layer's default accuracy.
     const qp::Settings usual;
     const qp::Residuals& r = result.residuals;
-    const bool accurate = r.primal_relative <= usual.eps_primal && r.dual_relative <= usual.eps_dual &&
+    const bool accurate = result.x.size() == problem.num_variables() && r.primal_relative <= usual.eps_primal &&
+                          r.dual_relative <= usual.eps_dual &&
                           r.gap_relative <= std::max(usual.eps_gap, stalled_gap);
     result.status = qp::Status::Optimal;
     if (!qp::polish(problem, result) && !accurate) result.status = qp::Status::IterationLimit;
@@ -119,6 +120,33 @@ inline qp::Solver& fallback_solver(std::unique_ptr<qp::Solver>& fallback) {
   return *fallback;
 }
 
+// Whether a stage QP's answer is its guess's (polish_guess reports no
+// interior-point iterations; a solve has at least one).
+inline bool guess_taken(const qp::Result& r) { return r.status == qp::Status::Optimal && r.iterations == 0; }
+
+// How often a stage tries its guess from the last frame. While a pile
+// moves, the last frame's active set is rarely this frame's, and each
+// failed guess costs its factorisations: after a failure the stage skips
+// the next 1, 3, 7, then 15 frames' guesses; a guess taken resets the wait.
+// A pile at rest takes its guess every frame.
+class GuessBackoff {
+ public:
+  bool should_try() {
+    if (wait_ == 0) return true;
+    --wait_;
+    return false;
+  }
+  void record(bool taken) {
+    streak_ = taken ? 0 : std::min(2 * streak_ + 1, kLongestWait);
+    wait_ = streak_;
+  }
+  void reset() { streak_ = wait_ = 0; }
+
+ private:
+  static constexpr int kLongestWait = 15;
+  int streak_ = 0, wait_ = 0;
+};
+
 // How one stage QP goes through the chain of solve_stage_qp.
 struct StageQpOptions {
   QpStage stage = QpStage::kPosition;
@@ -131,17 +159,28 @@ struct StageQpOptions {
   const Eigen::VectorXd* warm_x = nullptr;
   const Eigen::VectorXd* warm_y = nullptr;
   const Eigen::VectorXd* warm_z = nullptr;
+  // A guess of the optimum (x, y, z; null: none), tried before any solve by
+  // qp::polish_guess, which takes it only when the active set it names
+  // gives a point that meets every constraint and dual sign exactly (then
+  // the QP costs a few factorisations; the log shows it with 0 iterations).
+  // A wrong guess costs those factorisations and changes nothing. The
+  // guess is the heads of these vectors (they may be grown buffers,
+  // qp::grown_head).
+  const Eigen::VectorXd* guess_x = nullptr;
+  const Eigen::VectorXd* guess_y = nullptr;
+  const Eigen::VectorXd* guess_z = nullptr;
   // Whether a proven infeasibility is the answer (the position update rolls
   // back on it) rather than a failure for Clp to retry.
   bool infeasibility_is_final = false;
 };
 
-// The one driver of every stage QP: solve_polished by `solver` (warm, then
-// cold if that fails), then, if the QP is still unsolved and small enough
+// The one driver of every stage QP: the guess if it checks out, else
+// solve_polished by `solver` (warm, then cold if that fails), then, if the QP is still unsolved and small enough
 // (fallback_worthwhile), by the reference backend made in `fallback` on
 // first need. Each solve is logged to `log` (when set) and counted: the
 // return value is the number of QPs solved, which the stage adds to the
-// frame statistics. `result` is the last solve's.
+// frame statistics. `result` is the last solve's, except that a fallback
+// that fails without proving infeasibility leaves the solver's.
 int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, QpLog* log,
                    const qp::Problem& problem, const StageQpOptions& options, qp::Result& result);
 
