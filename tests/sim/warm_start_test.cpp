@@ -17,7 +17,8 @@ namespace oba {
 namespace {
 
 // Three cubes dropped a little apart onto a static floor, turned a little,
-// so that they land, slide and settle.
+// so that they land, slide and settle; awake throughout (no sleeping), so
+// that the frames at rest still solve their QPs.
 World three_cubes(bool warm) {
   World w = test::empty_world();
   const int floor = test::add_box(w, Vec3(3, 3, 0.5), Vec3(0, 0, -0.5));
@@ -28,6 +29,7 @@ World three_cubes(bool warm) {
     test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.05 * (i - 1), 0.02 * i, 0.55 + 1.1 * i), q);
   }
   w.settings.solver.warm_start_frames = warm;
+  w.settings.solver.sleep.enabled = false;
   return w;
 }
 

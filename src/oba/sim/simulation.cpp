@@ -49,6 +49,14 @@ struct Simulation::Worker {
   AccelerationUpdateStats joint_stats, acceleration_stats;
   std::vector<collision::Contact> contacts;
   int energy_limited = 0;
+  int island_first = -1;  // the first body of the island it solved in the last frame (-1: none)
+
+  // Forgets what its stages remember between frames (their warm starts).
+  void forget() {
+    position.reset_caches();
+    momentum.reset_warm_start();
+    acceleration.reset_warm_start();
+  }
 };
 
 struct Simulation::Pool {
@@ -72,11 +80,7 @@ void Simulation::reset_caches() {
   position_.reset_caches();
   acceleration_.reset_warm_start();
   for (auto* list : {&workers_, &spare_}) {
-    for (std::unique_ptr<Worker>& w : *list) {
-      w->position.reset_caches();
-      w->momentum.reset_warm_start();
-      w->acceleration.reset_warm_start();
-    }
+    for (std::unique_ptr<Worker>& w : *list) w->forget();
   }
   retroactive_.reset();
   links_ = collision::CollisionDetector();
@@ -319,11 +323,31 @@ std::unique_ptr<Simulation::Worker> Simulation::take_worker() {
   }
   std::unique_ptr<Worker> w = std::move(spare_.back());
   spare_.pop_back();
+  w->forget();
+  w->island_first = -1;
   return w;
 }
 
+void Simulation::assign_workers() {
+  for (std::unique_ptr<Worker>& w : workers_) {
+    if (w != nullptr) spare_.push_back(std::move(w));
+  }
+  workers_.clear();
+  workers_.resize(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) {
+    const int first = islands_[k].bodies.front();
+    const auto same = std::find_if(spare_.begin(), spare_.end(),
+                                   [&](const std::unique_ptr<Worker>& w) { return w->island_first == first; });
+    if (same == spare_.end()) continue;
+    workers_[k] = std::move(*same);
+    spare_.erase(same);
+  }
+  for (std::unique_ptr<Worker>& w : workers_) {
+    if (w == nullptr) w = take_worker();
+  }
+}
+
 void Simulation::solve_positions(std::span<const int> which, FrameStats& stats) {
-  while (workers_.size() < islands_.size()) workers_.push_back(take_worker());
   // The islands' caches come from the store, by pair (close_pairs.h), and go back after.
   lend_owner_.assign(owner_.size(), -2);
   for (size_t i = 0; i < owner_.size(); ++i) {
@@ -489,6 +513,7 @@ FrameStats Simulation::step() {
   // Update positions and find contact points, island by island; islands
   // that came near each other are merged and solved again.
   build_islands();
+  assign_workers();
   start_poses_.resize(n);
   for (size_t i = 0; i < n; ++i) start_poses_[i] = world_.bodies[i].pose();
   all_islands_.resize(islands_.size());
@@ -509,6 +534,8 @@ FrameStats Simulation::step() {
   all_islands_.resize(islands_.size());
   for (size_t k = 0; k < islands_.size(); ++k) all_islands_[k] = static_cast<int>(k);
   for_islands(all_islands_, [&](int k) { respond(k, dt); });
+  for (size_t k = 0; k < islands_.size(); ++k) workers_[k]->island_first = islands_[k].bodies.front();
+  for (std::unique_ptr<Worker>& w : spare_) w->island_first = -1;
 
   // The contacts: the islands' in island order, then those the sleeping
   // bodies had when they fell asleep.

@@ -103,8 +103,14 @@ class Simulation {
   void respond(int k, double dt);
   // Puts to sleep the islands that stayed at rest long enough.
   void update_sleep();
-  // A worker from the spares, or a new one.
+  // A worker from the spares (which forgets its warm starts), or a new one.
   std::unique_ptr<Worker> take_worker();
+  // Gives each island of the frame the worker that solved the island of its
+  // first body in the last frame, and the others a worker that forgets:
+  // what a worker's stages remember between frames (their warm starts) is
+  // then its island's alone, so that an island's results do not depend on
+  // the other islands, their number or their order.
+  void assign_workers();
   // Runs fn(k) for each k of `which`, on the threads (in order on one).
   void for_islands(std::span<const int> which, const std::function<void(int)>& fn);
 
