@@ -7,8 +7,8 @@
 // QP layer (src/oba/qp: the problems' Eigen vectors and sparse matrices,
 // sized per QP, the interior-point iteration, the polish and their sparse
 // LDLᵀ factorisations), whose storage issue #18's structured solve replaces,
-// the maps of the stages' warm starts across frames, and the islands'
-// narrow-phase scratch (in_island_scratch): open work of issue #17.
+// and the islands' narrow-phase scratch (in_island_scratch): open work of
+// issue #17.
 //
 // The frame measured is a repeated one: after warm-up frames the state is
 // saved, a few frames run, the state is restored and the same frames run
@@ -174,14 +174,6 @@ bool in_qp_layer(const std::string& mangled) {
   return mangled.starts_with("_ZN3oba2qp") || mangled.starts_with("_ZNK3oba2qp");
 }
 
-// The warm starts across frames (sim/pair_warm_start.h,
-// sim/contact_warm_start.h) keep their memory in std::map nodes, made anew
-// by each frame's remember: counted with the QP layer, as still allocating.
-bool in_warm_start_memory(const std::string& mangled) {
-  return mangled.find("PairWarmStart") != std::string::npos ||
-         mangled.find("ContactWarmStart") != std::string::npos;
-}
-
 // Each island's worker has its own narrow-phase scratch, and the islands'
 // lists grow with them: a worker that meets a larger island than before
 // grows its scratch (tens of allocations a frame in Cubejam). One
@@ -263,11 +255,11 @@ TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpLayer) {
   std::map<std::string, long> outside, qp;
   for (long k = 0; k < std::min(total, kMaxRecorded); ++k) {
     const std::string f = innermost_oba_function(table, recorded[static_cast<size_t>(k)]);
-    (in_qp_layer(f) || in_warm_start_memory(f) || in_island_scratch(f) ? qp : outside)[f.empty() ? "(no oba function)" : demangled(f)] += 1;
+    (in_qp_layer(f) || in_island_scratch(f) ? qp : outside)[f.empty() ? "(no oba function)" : demangled(f)] += 1;
   }
   long qp_total = 0;
   for (const auto& [f, n] : qp) qp_total += n;
-  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP layer, the warm starts and the islands' scratch\n", kMeasured,
+  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP layer and the islands' scratch\n", kMeasured,
               kWarmUp, total, qp_total);
   for (const auto& [f, n] : qp) std::printf("  %6ld  %s\n", n, f.c_str());
   std::string report;

@@ -225,6 +225,34 @@ TEST(Sleeping, AnAnimatedPaddleWakesTheSleepingStackAndPushesItWithoutOverlap) {
   for (size_t i = 1; i <= 3; ++i) EXPECT_GT(w.bodies[i].x.x(), 0.3) << w.bodies[i].name;  // pushed along
 }
 
+// A path's velocity is zero from its last key on: the paddle that reaches
+// its last key, inside the sleeping stack's room, within one frame still
+// moved during that frame and must wake the stack, which it pushes aside.
+TEST(Sleeping, APaddleThatStopsInsideTheSleepingStackStillWakesIt) {
+  World w = floor_world();
+  add_pile(w, 0, 0);
+  w.settings.solver.sleep.frames = 10;
+  // Still until 4 s (frame 120), then 0.6 m a frame, its last key at 4.15 s
+  // 3 cm into the lowest box (whose face is at x = -0.3).
+  const int paddle = test::add_box(w, Vec3(0.05, 1.0, 0.6), Vec3(-3.0, 0, 0.6));
+  w.bodies[static_cast<size_t>(paddle)].kind = BodyKind::kAnimated;
+  w.bodies[static_cast<size_t>(paddle)].path = 0;
+  w.assign_mass(w.bodies[static_cast<size_t>(paddle)]);
+  w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                                             {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                                             {4.15, Pose{Vec3(-0.32, 0, 0.6), Quat::Identity()}}},
+                       Interpolation::kLinear);
+  Simulation sim(w);
+  bool slept = false;
+  for (int f = 1; f <= 140; ++f) {
+    const FrameStats s = sim.step();
+    expect_no_overlap(w, f);
+    if (f > 100 && f <= 120 && s.awake_bodies == 0) slept = true;
+  }
+  EXPECT_TRUE(slept);
+  EXPECT_GT(w.bodies[1].x.x(), 0.0);  // the lowest box, pushed aside
+}
+
 TEST(Sleeping, SwitchedOffTheStackStillComesToRest) {
   World w = floor_world();
   add_pile(w, 0, 0);

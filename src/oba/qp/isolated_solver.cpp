@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -150,6 +151,13 @@ void IsolatedSolver::set_warm_start(const Eigen::VectorXd& x, const Eigen::Vecto
 
 Result IsolatedSolver::solve(const Problem& problem) {
   validate(problem);  // a malformed problem throws here, before any fork
+  // One child at a time in the whole process: islands solve on several
+  // threads (sim/simulation.h), and a second child forked while the first
+  // runs would inherit the first one's pipe and hold its end-of-file back.
+  // Fallbacks are rare, so waiting for one another costs little; the wait
+  // does not count against the wall-clock limit.
+  static std::mutex one_child;
+  const std::lock_guard<std::mutex> lock(one_child);
   inner_->settings = settings;
   const auto start = std::chrono::steady_clock::now();
   int fds[2];

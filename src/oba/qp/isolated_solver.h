@@ -10,8 +10,10 @@
 // limit is killed and gives IterationLimit. The answer of a child that
 // finishes is bit for bit the wrapped backend's. What the backend prints
 // goes to standard error, so as not to mix into the caller's output.
-// POSIX (fork, pipe, poll); the caller must be single-threaded while it
-// solves, as fork copies only the calling thread.
+// POSIX (fork, pipe, poll). Solves are serialised across the process (one
+// child at a time), so islands on several threads may call it; fork copies
+// only the calling thread, and the child runs the backend alone (glibc keeps
+// malloc usable in a child forked from a threaded process).
 #pragma once
 
 #include "oba/qp/solver.h"

@@ -16,7 +16,6 @@
 // is wrong only costs the guess's factorisations.
 #pragma once
 
-#include <map>
 #include <span>
 #include <vector>
 
@@ -50,13 +49,15 @@ class ContactWarmStart {
                 std::span<const ContactBlock> blocks, const qp::Result& result);
 
   // Builds a guess for a QP of n variables and m rows whose contacts sit at
-  // `blocks`; returns how many contacts were matched (0: no guess worth
-  // trying, x, y, z untouched).
+  // `blocks`, into the heads of x, y, z (sizes n, m, n; the buffers only
+  // grow, qp::grown_head, so a guess like the last allocates nothing);
+  // returns how many contacts were matched (0: no guess worth trying).
   int recall(const World& world, std::span<const collision::Contact> contacts, std::span<const ContactBlock> blocks,
              int n, int m, Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z) const;
 
   void clear() {
-    memory_.clear();
+    entries_.clear();
+    values_.clear();
     backoff.reset();
   }
 
@@ -64,12 +65,19 @@ class ContactWarmStart {
   GuessBackoff backoff;
 
  private:
+  // The memory is flat and its vectors only grow, so that remembering a
+  // frame like the last allocates nothing: one entry per contact, sorted by
+  // parts and then by the order of the contacts, whose values sit in
+  // values_ (x, then z, then y).
   struct Entry {
+    collision::PartPair parts;
+    int order = 0;              // among the contacts remembered
     Vec3 local = Vec3::Zero();  // the contact point in its reference body's frame
     ContactBlock shape;         // only vars and rows are compared
-    std::vector<double> x, z, y;
+    int first_value = 0;        // in values_
   };
-  std::map<collision::PartPair, std::vector<Entry>> memory_;
+  std::vector<Entry> entries_;
+  std::vector<double> values_;
 };
 
 }  // namespace oba

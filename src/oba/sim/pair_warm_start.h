@@ -12,7 +12,6 @@
 // What the last frame did not have gets 0.
 #pragma once
 
-#include <map>
 #include <span>
 #include <utility>
 #include <vector>
@@ -42,7 +41,8 @@ class PairWarmStart {
              Eigen::Ref<Eigen::VectorXd> y, Eigen::Ref<Eigen::VectorXd> z) const;
 
   void clear() {
-    pairs_.clear();
+    entries_.clear();
+    rows_.clear();
     turns_.clear();
     backoff.reset();
   }
@@ -51,12 +51,25 @@ class PairWarmStart {
   GuessBackoff backoff;
 
  private:
+  // The memory is flat and its vectors only grow, so that remembering a
+  // frame like the last allocates nothing: one entry per pair, sorted by
+  // parts, whose rows sit in rows_.
   struct Entry {
-    std::vector<std::pair<int, double>> rows_a, rows_b;  // vertex id, multiplier
-    double tilt_z[2] = {0.0, 0.0};                       // δx, δy bounds
+    collision::PartPair parts;
+    int first_a = 0, count_a = 0, first_b = 0, count_b = 0;  // in rows_
+    double tilt_z[2] = {0.0, 0.0};                           // δx, δy bounds
   };
-  std::map<collision::PartPair, Entry> pairs_;
-  std::map<int, Vec3> turns_;  // body → multipliers of its Δr bounds
+  struct Row {
+    int vertex = 0;
+    double multiplier = 0.0;
+  };
+  struct Turn {
+    bool set = false;
+    Vec3 z = Vec3::Zero();  // multipliers of the body's Δr bounds
+  };
+  std::vector<Entry> entries_;
+  std::vector<Row> rows_;
+  std::vector<Turn> turns_;  // per body
 };
 
 }  // namespace oba

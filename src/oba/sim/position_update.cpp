@@ -324,7 +324,11 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     }
     if (!roll_back(world, loop)) break;
   }
-  return finish(world, targets, converged, loop);
+  PositionUpdateStats stats = finish(world, targets, converged, loop);
+  // The bodies and joints are the caller's island's, which change after the run.
+  bodies_ = {};
+  joints_ = {};
+  return stats;
 }
 
 int PositionUpdate::find_pairs(const World& world, const PositionTargets& targets, Loop& loop) {

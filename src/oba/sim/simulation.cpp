@@ -27,11 +27,6 @@ double body_energy(const World& w, const Body& b) {
   return b.is_dynamic() ? b.kinetic_energy() - b.mass * w.settings.gravity.dot(b.x) : 0.0;
 }
 
-// An animated body on its way: it wakes what it comes near and keeps it awake.
-bool animated_moving(const Body& b) {
-  return b.kind == BodyKind::kAnimated && (b.kinematic_v != Vec3::Zero() || b.kinematic_omega != Vec3::Zero());
-}
-
 int resolve_threads(int setting) {
   if (setting > 0) return setting;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -78,7 +73,6 @@ void Simulation::wake_all() {
 
 void Simulation::reset_caches() {
   position_.reset_caches();
-  acceleration_.reset_warm_start();
   for (auto* list : {&workers_, &spare_}) {
     for (std::unique_ptr<Worker>& w : *list) w->forget();
   }
@@ -155,9 +149,18 @@ void Simulation::apply_scripted_events() {
 }
 
 void Simulation::move_animated_bodies(double time) {
-  for (Body& b : world_.bodies) {
+  animated_moving_.assign(world_.bodies.size(), 0);
+  for (size_t i = 0; i < world_.bodies.size(); ++i) {
+    Body& b = world_.bodies[i];
     if (b.kind != BodyKind::kAnimated) continue;
     const PathSample s = world_.paths[static_cast<size_t>(b.path)].sample(time);
+    // Moving: it moved since the last call, or moves on. Its velocity alone
+    // is zero on the frame that reaches its path's last key, or a pause,
+    // although the body moved during that frame.
+    animated_moving_[i] = s.pose.position != b.x || s.pose.orientation.coeffs() != b.q.coeffs() ||
+                                  s.velocity != Vec3::Zero() || s.angular_velocity != Vec3::Zero()
+                              ? 1
+                              : 0;
     b.x = s.pose.position;
     b.q = s.pose.orientation;
     b.kinematic_v = s.velocity;
@@ -265,7 +268,7 @@ void Simulation::build_islands() {
     poses_[i] = b.pose();
     if (awake_[i]) reach_[i] = reach_of(world_, b, targets_.pose[i]);
     max_reach = std::max(max_reach, reach_[i].shift.norm() + reach_[i].sweep);
-    moving_[i] = (awake_[i] || animated_moving(b)) ? 1 : 0;
+    moving_[i] = (awake_[i] || animated_moving_[i]) ? 1 : 0;
     if (b.is_dynamic() || moving_[i]) link_scope_.push_back(static_cast<int>(i));
   }
   groups_.reset(n);
@@ -279,7 +282,7 @@ void Simulation::build_islands() {
     } else if (da != db) {
       // A moving animated body wakes the body it comes near and keeps it awake.
       const int self = da ? a : b, other = da ? b : a;
-      if (other >= 0 && animated_moving(world_.bodies[static_cast<size_t>(other)])) {
+      if (other >= 0 && animated_moving_[static_cast<size_t>(other)]) {
         wake_[static_cast<size_t>(self)] = 1;
         near_animated_[static_cast<size_t>(self)] = 1;
       }

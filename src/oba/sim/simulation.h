@@ -43,7 +43,8 @@ class Simulation {
 
   // Whether dynamic body b is asleep (docs/frame-loop.md: sleeping).
   bool asleep(int body) const {
-    return world_.bodies[static_cast<size_t>(body)].is_dynamic() && awake_[static_cast<size_t>(body)] == 0;
+    const size_t i = static_cast<size_t>(body);
+    return i < awake_.size() && world_.bodies[i].is_dynamic() && awake_[i] == 0;
   }
   // The threads that solve the islands (SolverSettings::threads, 0 resolved to the cores).
   int threads() const { return threads_; }
@@ -137,6 +138,7 @@ class Simulation {
   collision::CollisionDetector links_;  // the island links and merges (its own caches)
   std::vector<char> awake_;             // per body: dynamic and not asleep
   std::vector<char> moving_, wake_, near_animated_, island_awake_;  // per body
+  std::vector<char> animated_moving_;  // per body: animated and moving this frame (move_animated_bodies)
   std::vector<int> calm_;               // per body: frames in a row below the sleep speeds
   std::vector<int> owner_;       // per body: its island, -1 cannot move, -2 asleep
   std::vector<int> lend_owner_;  // per body: the island that borrows its pairs' caches (lend_caches)

@@ -13,7 +13,7 @@ enum class PositionObjective {
   kMassWeighted,      // equation (6): m |ΔΔx|² + ΔΔrᵀ I ΔΔr
 };
 
-// When an island of bodies goes to sleep (docs/simulation.md: islands and
+// When an island of bodies goes to sleep (docs/frame-loop.md: islands and
 // sleeping): all its bodies below both speeds for `frames` frames in a row.
 // Asleep, it is not simulated: poses frozen, velocities zero, until an
 // awake, animated or blasted body comes within reach or a joint partner moves.
