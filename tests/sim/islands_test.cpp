@@ -12,6 +12,7 @@
 #include "oba/sim/islands.h"
 #include "oba/sim/simulation.h"
 #include "test_world.h"
+#include "thread_determinism.h"
 
 namespace oba {
 namespace {
@@ -44,8 +45,14 @@ void expect_no_overlap(const World& w, int frame) {
   }
 }
 
-bool same_state(const Body& a, const Body& b) {
-  return a.x == b.x && a.q.coeffs() == b.q.coeffs() && a.p == b.p && a.l == b.l;
+// A box of 0.1 × 2 × 1.2 m on `keys`, linearly interpolated: a paddle.
+void add_paddle(World& w, std::vector<Keyframe> keys) {
+  const int paddle = test::add_box(w, Vec3(0.05, 1.0, 0.6), keys.front().pose.position);
+  Body& b = w.bodies[static_cast<size_t>(paddle)];
+  b.kind = BodyKind::kAnimated;
+  b.path = static_cast<int>(w.paths.size());
+  w.assign_mass(b);
+  w.paths.emplace_back(std::move(keys), Interpolation::kLinear);
 }
 
 TEST(BodyGroups, IslandsFollowTheBodiesNotTheLinkOrder) {
@@ -81,8 +88,8 @@ TEST(Islands, TwoPilesFarApartMoveBitForBitAsEachAlone) {
       EXPECT_EQ(s.islands, 2);
     }
     for (size_t i = 1; i <= 3; ++i) {
-      ASSERT_TRUE(same_state(a.bodies[i], both.bodies[i])) << "pile A body " << i << " at frame " << f;
-      ASSERT_TRUE(same_state(b.bodies[i], both.bodies[i + 3])) << "pile B body " << i << " at frame " << f;
+      ASSERT_TRUE(test::same_state(a.bodies[i], both.bodies[i])) << "pile A body " << i << " at frame " << f;
+      ASSERT_TRUE(test::same_state(b.bodies[i], both.bodies[i + 3])) << "pile B body " << i << " at frame " << f;
     }
   }
 }
@@ -153,7 +160,7 @@ TEST(Sleeping, ASettledStackSleepsFrozenAndCostsNoQp) {
     EXPECT_GT(s.contacts, 0);  // its contacts are still reported
   }
   for (size_t i = 1; i < w.bodies.size(); ++i) {
-    EXPECT_TRUE(same_state(frozen[i], w.bodies[i])) << w.bodies[i].name;
+    EXPECT_TRUE(test::same_state(frozen[i], w.bodies[i])) << w.bodies[i].name;
     EXPECT_EQ(w.bodies[i].velocity(), Vec3::Zero());
     EXPECT_TRUE(sim.asleep(static_cast<int>(i)));
   }
@@ -204,14 +211,9 @@ TEST(Sleeping, AnAnimatedPaddleWakesTheSleepingStackAndPushesItWithoutOverlap) {
   add_pile(w, 0, 0);
   w.settings.solver.sleep.frames = 10;
   // Still until 4 s (frame 120), then 2.5 m/s through the stack.
-  const int paddle = test::add_box(w, Vec3(0.05, 1.0, 0.6), Vec3(-3.0, 0, 0.6));
-  w.bodies[static_cast<size_t>(paddle)].kind = BodyKind::kAnimated;
-  w.bodies[static_cast<size_t>(paddle)].path = 0;
-  w.assign_mass(w.bodies[static_cast<size_t>(paddle)]);
-  w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
-                                             {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
-                                             {6.0, Pose{Vec3(2.0, 0, 0.6), Quat::Identity()}}},
-                       Interpolation::kLinear);
+  add_paddle(w, {{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                 {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                 {6.0, Pose{Vec3(2.0, 0, 0.6), Quat::Identity()}}});
   Simulation sim(w);
   bool slept = false, woken = false;
   for (int f = 1; f <= 170; ++f) {
@@ -234,14 +236,9 @@ TEST(Sleeping, APaddleThatStopsInsideTheSleepingStackStillWakesIt) {
   w.settings.solver.sleep.frames = 10;
   // Still until 4 s (frame 120), then 0.6 m a frame, its last key at 4.15 s
   // 3 cm into the lowest box (whose face is at x = -0.3).
-  const int paddle = test::add_box(w, Vec3(0.05, 1.0, 0.6), Vec3(-3.0, 0, 0.6));
-  w.bodies[static_cast<size_t>(paddle)].kind = BodyKind::kAnimated;
-  w.bodies[static_cast<size_t>(paddle)].path = 0;
-  w.assign_mass(w.bodies[static_cast<size_t>(paddle)]);
-  w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
-                                             {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
-                                             {4.15, Pose{Vec3(-0.32, 0, 0.6), Quat::Identity()}}},
-                       Interpolation::kLinear);
+  add_paddle(w, {{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                 {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
+                 {4.15, Pose{Vec3(-0.32, 0, 0.6), Quat::Identity()}}});
   Simulation sim(w);
   bool slept = false;
   for (int f = 1; f <= 140; ++f) {
@@ -269,31 +266,7 @@ TEST(Sleeping, SwitchedOffTheStackStillComesToRest) {
   }
 }
 
-// The bodies' states of `frames` frames of a bundled scene on `threads` threads.
-std::vector<Body> run_on_threads(const std::string& scene, int frames, int threads) {
-  Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/" + scene + ".json");
-  EXPECT_TRUE(loaded.ok()) << loaded.error();
-  if (!loaded.ok()) return {};
-  World w = std::move(loaded).value();
-  w.settings.solver.threads = threads;
-  Simulation sim(w);
-  EXPECT_EQ(sim.threads(), threads);
-  for (int f = 0; f < frames; ++f) sim.step();
-  return w.bodies;
-}
-
-void expect_same_on_1_2_4_threads(const std::string& scene, int frames) {
-  const std::vector<Body> one = run_on_threads(scene, frames, 1);
-  for (int threads : {2, 4}) {
-    const std::vector<Body> many = run_on_threads(scene, frames, threads);
-    ASSERT_EQ(many.size(), one.size());
-    for (size_t i = 0; i < one.size(); ++i) {
-      EXPECT_TRUE(same_state(one[i], many[i])) << one[i].name << " on " << threads << " threads";
-    }
-  }
-}
-
-TEST(Threads, ManyPilesAreBitIdenticalOnOneTwoAndFourThreads) { expect_same_on_1_2_4_threads("many-piles", 4); }
+TEST(Threads, ManyPilesAreBitIdenticalOnOneTwoAndFourThreads) { test::expect_same_on_1_2_4_threads("many-piles", 4); }
 
 }  // namespace
 }  // namespace oba
