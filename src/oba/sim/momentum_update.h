@@ -58,6 +58,18 @@ struct MomentumUpdateStats {
   double kinetic_before = 0.0;  // of the bodies in the QP
   double kinetic_after = 0.0;
   double seconds = 0.0;
+
+  // Adds another update's figures (the islands' of one frame).
+  MomentumUpdateStats& operator+=(const MomentumUpdateStats& o) {
+    collisions += o.collisions;
+    qps += o.qps;
+    warnings += o.warnings;
+    energy_limited += o.energy_limited;
+    kinetic_before += o.kinetic_before;
+    kinetic_after += o.kinetic_after;
+    seconds += o.seconds;
+    return *this;
+  }
 };
 
 class MomentumUpdate {

@@ -46,6 +46,13 @@ struct Simulation::Worker {
   int energy_limited = 0;
   int island_first = -1;  // the first body of the island it solved in the last frame (-1: none)
 
+  // Records every QP of its stages into `log` (nullptr: none).
+  void set_log(QpLog* log) {
+    position.set_log(log);
+    momentum.set_log(log);
+    acceleration.set_log(log);
+  }
+
   // Forgets what its stages remember between frames (their warm starts).
   void forget() {
     position.reset_caches();
@@ -106,11 +113,7 @@ void Simulation::set_qp_log(QpLog* log) {
   retroactive_.set_log(log);
   acceleration_.set_log(log);
   for (auto* list : {&workers_, &spare_}) {
-    for (const std::unique_ptr<Worker>& w : *list) {
-      w->position.set_log(log);
-      w->momentum.set_log(log);
-      w->acceleration.set_log(log);
-    }
+    for (const std::unique_ptr<Worker>& w : *list) w->set_log(log);
   }
 }
 
@@ -319,9 +322,7 @@ void Simulation::build_islands() {
 std::unique_ptr<Simulation::Worker> Simulation::take_worker() {
   if (spare_.empty()) {
     auto w = std::make_unique<Worker>(qp::parse_backend(world_.settings.solver.qp_backend));
-    w->position.set_log(log_);
-    w->momentum.set_log(log_);
-    w->acceleration.set_log(log_);
+    w->set_log(log_);
     return w;
   }
   std::unique_ptr<Worker> w = std::move(spare_.back());
@@ -329,6 +330,12 @@ std::unique_ptr<Simulation::Worker> Simulation::take_worker() {
   w->forget();
   w->island_first = -1;
   return w;
+}
+
+const std::vector<int>& Simulation::every_island() {
+  all_islands_.resize(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) all_islands_[k] = static_cast<int>(k);
+  return all_islands_;
 }
 
 void Simulation::assign_workers() {
@@ -519,9 +526,7 @@ FrameStats Simulation::step() {
   assign_workers();
   start_poses_.resize(n);
   for (size_t i = 0; i < n; ++i) start_poses_[i] = world_.bodies[i].pose();
-  all_islands_.resize(islands_.size());
-  for (size_t k = 0; k < islands_.size(); ++k) all_islands_[k] = static_cast<int>(k);
-  solve_positions(all_islands_, stats);
+  solve_positions(every_island(), stats);
   for (;;) {
     const std::vector<int>& again = merge_islands();
     if (again.empty()) break;
@@ -534,9 +539,7 @@ FrameStats Simulation::step() {
   exempt_.assign(n, 0);
   linked_.assign(n, 0);
   group_energy_.resize(n);
-  all_islands_.resize(islands_.size());
-  for (size_t k = 0; k < islands_.size(); ++k) all_islands_[k] = static_cast<int>(k);
-  for_islands(all_islands_, [&](int k) { respond(k, dt); });
+  for_islands(every_island(), [&](int k) { respond(k, dt); });
   for (size_t k = 0; k < islands_.size(); ++k) workers_[k]->island_first = islands_[k].bodies.front();
   for (std::unique_ptr<Worker>& w : spare_) w->island_first = -1;
 
@@ -549,13 +552,7 @@ FrameStats Simulation::step() {
     const Worker& w = *workers_[k];
     contacts_.insert(contacts_.end(), w.contacts.begin(), w.contacts.end());
     const MomentumUpdateStats& m = w.momentum_stats;
-    last_momentum_.collisions += m.collisions;
-    last_momentum_.qps += m.qps;
-    last_momentum_.warnings += m.warnings;
-    last_momentum_.energy_limited += m.energy_limited;
-    last_momentum_.kinetic_before += m.kinetic_before;
-    last_momentum_.kinetic_after += m.kinetic_after;
-    last_momentum_.seconds += m.seconds;
+    last_momentum_ += m;
     stats.close_pairs += w.position_stats.close_pairs;
     stats.critical_vertices += w.position_stats.critical_vertices;
     stats.qps += m.qps + w.joint_stats.qps + w.acceleration_stats.qps;

@@ -112,6 +112,8 @@ class Simulation {
   // then its island's alone, so that an island's results do not depend on
   // the other islands, their number or their order.
   void assign_workers();
+  // 0, 1, ..., the number of islands - 1 (in all_islands_).
+  const std::vector<int>& every_island();
   // Runs fn(k) for each k of `which`, on the threads (in order on one).
   void for_islands(std::span<const int> which, const std::function<void(int)>& fn);
 
