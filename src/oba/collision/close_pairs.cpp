@@ -55,7 +55,7 @@ void CollisionDetector::lend_caches(std::span<const int> owner, std::span<Collis
   next_.clear();
   for (Entry& e : entries_) {
     const int a = owner[static_cast<size_t>(e.pair.body_a)], b = owner[static_cast<size_t>(e.pair.body_b)];
-    if (a == -2 || b == -2) {
+    if (a == kStaysHere || b == kStaysHere) {
       next_.push_back(e);
     } else if (std::max(a, b) >= 0 && (a < 0 || b < 0 || a == b)) {
       // Appended in pair order, each detector's list stays sorted.

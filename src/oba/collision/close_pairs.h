@@ -55,11 +55,13 @@ class CollisionDetector {
     entries_.clear();
     next_.clear();
   }
+  // Values of lend_caches' `owner` other than a detector's index.
+  static constexpr int kCannotMove = -1;  // static or animated: takes no side
+  static constexpr int kStaysHere = -2;   // its pairs stay in this detector (asleep)
   // The per-pair caches move between detectors, so that what a pair
   // remembers depends on the pair alone, not on which detector (which
   // island's worker) last saw it. `owner` gives per body the detector of
-  // `to` that takes its pairs, -1 for a body that cannot move (it takes no
-  // side) and -2 for a body whose pairs stay here (asleep). A pair of two
+  // `to` that takes its pairs, kCannotMove or kStaysHere. A pair of two
   // bodies of different detectors is dropped: its bodies are beyond reach.
   void lend_caches(std::span<const int> owner, std::span<CollisionDetector* const> to);
   // Takes back every cache of `from` (leaving it none).

@@ -27,6 +27,10 @@ double body_energy(const World& w, const Body& b) {
   return b.is_dynamic() ? b.kinetic_energy() - b.mass * w.settings.gravity.dot(b.x) : 0.0;
 }
 
+// owner_'s values for a body in no island (they are also lend_caches' codes).
+constexpr int kCannotMove = collision::CollisionDetector::kCannotMove;  // static or animated
+constexpr int kAsleep = collision::CollisionDetector::kStaysHere;
+
 int resolve_threads(int setting) {
   if (setting > 0) return setting;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -94,14 +98,13 @@ void Simulation::reset_caches() {
 Simulation::Simulation(World& world)
     : world_(world),
       position_(qp::parse_backend(world.settings.solver.qp_backend)),
-      retroactive_(qp::parse_backend(world.settings.solver.qp_backend)),
-      acceleration_(qp::parse_backend(world.settings.solver.qp_backend)) {
+      retroactive_(qp::parse_backend(world.settings.solver.qp_backend)) {
   move_animated_bodies(world_.time);
   // The accelerations at the start come from the contacts at the start, as
   // every later frame's do: a box resting on an incline must not take one
   // frame of free fall (and slide a millimetre) before its contacts brace it.
   contacts_ = position_.find_current_contacts(world_);
-  acceleration_.apply(world_, contacts_);
+  AccelerationUpdate(qp::parse_backend(world.settings.solver.qp_backend)).apply(world_, contacts_);
   threads_ = resolve_threads(world_.settings.solver.threads);
   if (threads_ > 1) pool_ = std::make_unique<Pool>(threads_);
   wake_all();
@@ -111,7 +114,6 @@ void Simulation::set_qp_log(QpLog* log) {
   log_ = log;
   position_.set_log(log);
   retroactive_.set_log(log);
-  acceleration_.set_log(log);
   for (auto* list : {&workers_, &spare_}) {
     for (const std::unique_ptr<Worker>& w : *list) w->set_log(log);
   }
@@ -310,9 +312,9 @@ void Simulation::build_islands() {
   }
   wake_linked_groups();
   collect_islands(world_, groups_, awake_, islands_);
-  owner_.assign(n, -1);
+  owner_.assign(n, kCannotMove);
   for (size_t i = 0; i < n; ++i) {
-    if (world_.bodies[i].is_dynamic()) owner_[i] = -2;
+    if (world_.bodies[i].is_dynamic()) owner_[i] = kAsleep;
   }
   for (size_t k = 0; k < islands_.size(); ++k) {
     for (int b : islands_[k].bodies) owner_[static_cast<size_t>(b)] = static_cast<int>(k);
@@ -344,14 +346,23 @@ void Simulation::assign_workers() {
   }
   workers_.clear();
   workers_.resize(islands_.size());
-  for (size_t k = 0; k < islands_.size(); ++k) {
-    const int first = islands_[k].bodies.front();
-    const auto same = std::find_if(spare_.begin(), spare_.end(),
-                                   [&](const std::unique_ptr<Worker>& w) { return w->island_first == first; });
-    if (same == spare_.end()) continue;
-    workers_[k] = std::move(*same);
-    spare_.erase(same);
+  // The last frame's workers by the first body of their island (each body
+  // is the first of at most one island).
+  spare_by_first_.resize(world_.bodies.size(), -1);
+  for (size_t s = 0; s < spare_.size(); ++s) {
+    if (spare_[s]->island_first >= 0) spare_by_first_[static_cast<size_t>(spare_[s]->island_first)] = static_cast<int>(s);
   }
+  for (size_t k = 0; k < islands_.size(); ++k) {
+    const int s = spare_by_first_[static_cast<size_t>(islands_[k].bodies.front())];
+    if (s >= 0) workers_[k] = std::move(spare_[static_cast<size_t>(s)]);
+  }
+  for (const std::unique_ptr<Worker>& w : spare_) {
+    if (w != nullptr && w->island_first >= 0) spare_by_first_[static_cast<size_t>(w->island_first)] = -1;
+  }
+  for (size_t k = 0; k < islands_.size(); ++k) {
+    if (workers_[k] != nullptr) spare_by_first_[static_cast<size_t>(workers_[k]->island_first)] = -1;
+  }
+  std::erase(spare_, nullptr);
   for (std::unique_ptr<Worker>& w : workers_) {
     if (w == nullptr) w = take_worker();
   }
@@ -359,9 +370,10 @@ void Simulation::assign_workers() {
 
 void Simulation::solve_positions(std::span<const int> which, FrameStats& stats) {
   // The islands' caches come from the store, by pair (close_pairs.h), and go back after.
-  lend_owner_.assign(owner_.size(), -2);
+  // A body of an island not solved now keeps its pairs' caches in the store, as a sleeping one does.
+  lend_owner_.assign(owner_.size(), kAsleep);
   for (size_t i = 0; i < owner_.size(); ++i) {
-    if (owner_[i] == -1) lend_owner_[i] = -1;
+    if (owner_[i] == kCannotMove) lend_owner_[i] = kCannotMove;
   }
   for (int k : which) {
     for (int b : islands_[static_cast<size_t>(k)].bodies) lend_owner_[static_cast<size_t>(b)] = k;
@@ -408,28 +420,30 @@ const std::vector<int>& Simulation::merge_islands() {
   wake_linked_groups();
   // The new islands: one that is an old island unchanged keeps its worker
   // and its result; the others start again from the frame's start poses.
-  const std::vector<int> before = owner_;
-  std::vector<size_t> old_size(islands_.size());
-  for (size_t k = 0; k < islands_.size(); ++k) old_size[k] = islands_[k].bodies.size();
+  std::vector<int>& before = owner_before_merge_;
+  before = owner_;
+  island_sizes_before_merge_.resize(islands_.size());
+  for (size_t k = 0; k < islands_.size(); ++k) island_sizes_before_merge_[k] = islands_[k].bodies.size();
   collect_islands(world_, groups_, awake_, islands_);
-  std::vector<std::unique_ptr<Worker>> old = std::move(workers_);
+  workers_before_merge_.swap(workers_);
   workers_.clear();
   workers_.resize(islands_.size());
   for (size_t k = 0; k < islands_.size(); ++k) {
     const std::vector<int>& bodies = islands_[k].bodies;
     const int j = before[static_cast<size_t>(bodies.front())];
     const auto was_in_j = [&](int b) { return before[static_cast<size_t>(b)] == j; };
-    const bool same = j >= 0 && old_size[static_cast<size_t>(j)] == bodies.size() &&
+    const bool same = j >= 0 && island_sizes_before_merge_[static_cast<size_t>(j)] == bodies.size() &&
                       std::all_of(bodies.begin(), bodies.end(), was_in_j);
     if (same) {
-      workers_[k] = std::move(old[static_cast<size_t>(j)]);
+      workers_[k] = std::move(workers_before_merge_[static_cast<size_t>(j)]);
     } else {
       dirty_.push_back(static_cast<int>(k));
     }
   }
-  for (std::unique_ptr<Worker>& w : old) {
+  for (std::unique_ptr<Worker>& w : workers_before_merge_) {
     if (w != nullptr) spare_.push_back(std::move(w));
   }
+  workers_before_merge_.clear();
   for (int k : dirty_) {
     workers_[static_cast<size_t>(k)] = take_worker();
     for (int b : islands_[static_cast<size_t>(k)].bodies) {
@@ -480,22 +494,12 @@ void Simulation::update_sleep() {
   }
 }
 
-FrameStats Simulation::step() {
-  const Clock::time_point start = Clock::now();
-  const double dt = world_.settings.frame_time;
-  const size_t n = world_.bodies.size();
-  FrameStats stats;
-  if (log_ != nullptr) log_->frame = world_.frame + 1;
-  // Bodies added since the last frame (oba bench --release) start awake.
-  for (size_t i = awake_.size(); i < n; ++i) awake_.push_back(world_.bodies[i].is_dynamic() ? 1 : 0);
-  calm_.resize(n, 0);
-  apply_scripted_events();
-
+void Simulation::set_targets(double dt, FrameStats& stats) {
   // Targets: where free flight takes each awake dynamic body (section 3.1),
   // or, in the hybrid, where retroactive detection does (section 3.5); the
   // momenta at the end of that flight are the velocities before impulses.
   // A sleeping body's target is where it is.
-  const Clock::time_point position_start = Clock::now();
+  const size_t n = world_.bodies.size();
   const bool hybrid = world_.settings.solver.hybrid_max_collisions > 0;
   targets_.pose.resize(n);
   accelerations_before_.resize(n);
@@ -511,19 +515,18 @@ FrameStats Simulation::step() {
     b.p += b.mass * dt * b.a;
     b.l += dt * (inertia * b.alpha);
   }
-  if (hybrid) {
-    const RetroactiveStats rd = retroactive_.run(world_, dt, targets_);
-    stats.rd_events = rd.events;
-    stats.rd_seconds = rd.seconds;
-    stats.warnings += rd.warnings;
-    stats.qps += rd.qps;
-  }
-  move_animated_bodies(world_.time + dt);
+  if (!hybrid) return;
+  const RetroactiveStats rd = retroactive_.run(world_, dt, targets_);
+  stats.rd_events = rd.events;
+  stats.rd_seconds = rd.seconds;
+  stats.warnings += rd.warnings;
+  stats.qps += rd.qps;
+}
 
-  // Update positions and find contact points, island by island; islands
-  // that came near each other are merged and solved again.
+void Simulation::update_positions(FrameStats& stats) {
   build_islands();
   assign_workers();
+  const size_t n = world_.bodies.size();
   start_poses_.resize(n);
   for (size_t i = 0; i < n; ++i) start_poses_[i] = world_.bodies[i].pose();
   solve_positions(every_island(), stats);
@@ -532,9 +535,10 @@ FrameStats Simulation::step() {
     if (again.empty()) break;
     solve_positions(again, stats);
   }
-  stats.position_seconds = seconds_since(position_start) - stats.rd_seconds;
+}
 
-  // Apply impulses and calculate new body accelerations, island by island.
+void Simulation::respond_islands(double dt, FrameStats& stats) {
+  const size_t n = world_.bodies.size();
   energy_groups_.reset(n);
   exempt_.assign(n, 0);
   linked_.assign(n, 0);
@@ -561,19 +565,42 @@ FrameStats Simulation::step() {
     stats.energy_limited += w.energy_limited;
   }
   for (const collision::Contact& c : previous_contacts_) {
-    const bool sleeping = (c.body_a >= 0 && owner_[static_cast<size_t>(c.body_a)] == -2) ||
-                          (c.body_b >= 0 && owner_[static_cast<size_t>(c.body_b)] == -2);
+    const bool sleeping = (c.body_a >= 0 && owner_[static_cast<size_t>(c.body_a)] == kAsleep) ||
+                          (c.body_b >= 0 && owner_[static_cast<size_t>(c.body_b)] == kAsleep);
     if (sleeping) contacts_.push_back(c);
   }
+  stats.collisions = last_momentum_.collisions;
+  stats.contacts = static_cast<int>(contacts_.size());
+  stats.momentum_seconds = last_momentum_.seconds;
+}
+
+FrameStats Simulation::step() {
+  const Clock::time_point start = Clock::now();
+  const double dt = world_.settings.frame_time;
+  const size_t n = world_.bodies.size();
+  FrameStats stats;
+  if (log_ != nullptr) log_->frame = world_.frame + 1;
+  // Bodies added since the last frame (oba bench --release) start awake.
+  for (size_t i = awake_.size(); i < n; ++i) awake_.push_back(world_.bodies[i].is_dynamic() ? 1 : 0);
+  calm_.resize(n, 0);
+  apply_scripted_events();
+
+  // Update positions and find contact points, island by island; islands
+  // that came near each other are merged and solved again.
+  const Clock::time_point position_start = Clock::now();
+  set_targets(dt, stats);
+  move_animated_bodies(world_.time + dt);
+  update_positions(stats);
+  stats.position_seconds = seconds_since(position_start) - stats.rd_seconds;
+
+  // Apply impulses and calculate new body accelerations, island by island.
+  respond_islands(dt, stats);
   update_sleep();
 
   world_.frame += 1;
   world_.time = world_.frame * dt;  // no drift from summing Δt
   stats.frame = world_.frame;
   stats.time = world_.time;
-  stats.collisions = last_momentum_.collisions;
-  stats.contacts = static_cast<int>(contacts_.size());
-  stats.momentum_seconds = last_momentum_.seconds;
   stats.islands = static_cast<int>(islands_.size());
   for (size_t i = 0; i < n; ++i) stats.awake_bodies += awake_[i];
   stats.kinetic_energy = world_.kinetic_energy();

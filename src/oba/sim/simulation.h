@@ -71,7 +71,7 @@ class Simulation {
 
  private:
   struct Worker;  // the stage objects and results of one island
-  struct Pool;    // the threads
+  struct Pool;    // the threads (a tbb::global_control limit: process-wide, docs/frame-loop.md)
 
   void apply_scripted_events();
   void move_animated_bodies(double time);
@@ -100,8 +100,16 @@ class Simulation {
   // the close distance during the position updates; returns the islands to
   // solve again (none: the positions are final).
   const std::vector<int>& merge_islands();
+  // The targets of the frame (targets_), the velocities at the end of the
+  // free flight, and what the frame starts from (energy_before_,
+  // accelerations_before_).
+  void set_targets(double dt, FrameStats& stats);
+  // The position update of every awake island, merging islands that meet.
+  void update_positions(FrameStats& stats);
   // The momentum and acceleration stages of island k.
   void respond(int k, double dt);
+  // respond() for every island, then the frame's contacts and the stages' figures summed into stats.
+  void respond_islands(double dt, FrameStats& stats);
   // Puts to sleep the islands that stayed at rest long enough.
   void update_sleep();
   // A worker from the spares (which forgets its warm starts), or a new one.
@@ -120,7 +128,6 @@ class Simulation {
   World& world_;
   PositionUpdate position_;
   RetroactiveDetection retroactive_;
-  AccelerationUpdate acceleration_;
   PositionTargets targets_;
   std::vector<std::pair<Vec3, Vec3>> accelerations_before_;  // per body: a, α at the frame's start
   std::vector<double> energy_before_;  // per body: kinetic plus potential energy at the frame's start
@@ -142,7 +149,12 @@ class Simulation {
   std::vector<char> moving_, wake_, near_animated_, island_awake_;  // per body
   std::vector<char> animated_moving_;  // per body: animated and moving this frame (move_animated_bodies)
   std::vector<int> calm_;               // per body: frames in a row below the sleep speeds
-  std::vector<int> owner_;       // per body: its island, -1 cannot move, -2 asleep
+  std::vector<int> owner_;       // per body: its island, kCannotMove or kAsleep (simulation.cpp)
+  std::vector<int> spare_by_first_;  // per body: the spare worker whose island it was first of, or -1
+  // merge_islands' copies of the islands before a merge.
+  std::vector<int> owner_before_merge_;
+  std::vector<size_t> island_sizes_before_merge_;
+  std::vector<std::unique_ptr<Worker>> workers_before_merge_;
   std::vector<int> lend_owner_;  // per body: the island that borrows its pairs' caches (lend_caches)
   std::vector<int> all_islands_, dirty_;
   std::vector<int> link_scope_;  // the bodies of links_'s broad phase
