@@ -15,3 +15,11 @@ target_compile_definitions(qp_maros_meszaros_table PRIVATE OBA_SHARED_DIR="${OBA
 # linear systems on folders of dumped stage QPs (oba run --dump-qp).
 add_executable(qp_stage_qp_bench stage_qp_bench.cpp)
 target_link_libraries(qp_stage_qp_bench PRIVATE oba_qp oba_options)
+
+# supernodal_cholesky: Google Benchmark, CHOLMOD's simplicial factorisation
+# against oba's supernodal one on the normal equations of synthetic piles.
+oba_add_benchmark(qp_supernodal_cholesky_bench
+  SOURCES supernodal_cholesky_bench.cpp ${PROJECT_SOURCE_DIR}/tests/qp/synthetic_position_update.cpp
+  LIBS oba_qp)
+target_include_directories(qp_supernodal_cholesky_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/qp ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(qp_supernodal_cholesky_bench PRIVATE ${CHOLMOD_LIBRARY})

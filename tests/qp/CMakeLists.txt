@@ -9,9 +9,13 @@ oba_add_test(qp_test
     stall_test.cpp
     kkt_system_test.cpp
     normal_equations_test.cpp
+    supernodal_cholesky_test.cpp
     isolated_solver_test.cpp
     synthetic_position_update.cpp
   LIBS oba_qp)
+# supernodal_cholesky_test builds CHOLMOD's view of its matrices.
+target_include_directories(qp_test PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(qp_test PRIVATE ${CHOLMOD_LIBRARY})
 
 # Maros-Meszaros: the problems with n < 1000 by default, the whole set as a long test.
 oba_add_test(qp_maros_meszaros_test SOURCES maros_meszaros_test.cpp LIBS oba_qp)

@@ -9,6 +9,7 @@
 // stages' tolerances and stall rule, proves 43 of the 60 and stops at the
 // iteration limit on 17: not a requirement of its own here.)
 #include "oba/qp/interior_point_solver.h"
+#include "oba/qp/normal_equations.h"
 #include "oba/qp/polish.h"
 #include "synthetic_position_update.h"
 
@@ -81,6 +82,48 @@ TEST(NormalEquations, SameAnswerAsTheGeneralPathOnRandomPositionQps) {
   }
   EXPECT_EQ(infeasible, 60);
   EXPECT_EQ(optimal, 240);
+}
+
+// A pile of 216 bodies on a cubic grid, each touching its neighbours: the
+// factor's fronts are wide, so the normal equations take the supernodal
+// factorisation (supernodal_cholesky.h), and the answer is still the
+// general path's; a small pile stays simplicial.
+TEST(NormalEquations, ALargePileTakesTheSupernodalFactorAndTheGeneralPathsAnswer) {
+  testing::SyntheticOptions o;
+  o.seed = 3;
+  o.bodies = 216;
+  o.pairs = 560;
+  o.vertices_per_side = 2;
+  const testing::SyntheticProblem synthetic = testing::make_position_update_qp(o);
+  const Problem& problem = synthetic.problem;
+  NormalEquations large;
+  large.setup(problem.P, problem.A, false);
+  EXPECT_TRUE(large.supernodal());
+
+  testing::SyntheticOptions small_options;
+  small_options.bodies = 8;
+  small_options.pairs = 12;
+  const testing::SyntheticProblem small = testing::make_position_update_qp(small_options);
+  NormalEquations simplicial;
+  simplicial.setup(small.problem.P, small.problem.A, false);
+  EXPECT_FALSE(simplicial.supernodal());
+
+  // The general path at its default tolerances (at the stages' 1e-12 it
+  // stalls on a problem this large); the normal equations at the stages'.
+  InteriorPointSolver general, normal;
+  normal.settings = stage_like(LinearSystem::NormalEquations);
+  const Result a = solve_and_polish(general, problem);
+  const Result b = solve_and_polish(normal, problem);
+  ASSERT_EQ(a.status, Status::Optimal);
+  ASSERT_EQ(b.status, Status::Optimal);
+  EXPECT_LE(std::abs(a.objective - b.objective), 1e-9 * std::max(1.0, std::abs(a.objective)));
+  // The general path's default gap leaves the body variables determined to
+  // about its square root; the normal path's own residuals certify it to
+  // the stages' 1e-12.
+  EXPECT_LE(relative_difference(a.x.head(synthetic.body_variables), b.x.head(synthetic.body_variables)), 1e-4);
+  EXPECT_LE(b.residuals.dual_relative, 1e-12);
+  EXPECT_LE(b.residuals.primal_relative, 1e-12);
+  EXPECT_LE(b.residuals.gap_relative, 1e-12);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ add_library(oba_qp STATIC
   standard_form.cpp
   kkt_system.cpp
   normal_equations.cpp
+  supernodal_cholesky.cpp
   interior_point_solver.cpp
   isolated_solver.cpp
   qps.cpp

@@ -30,6 +30,13 @@ T* allocated(T* p) {
 // matrix removes ρ from the answer either way.
 constexpr double kMinPrimalRegularisation = 1e-8;
 
+// Factors whose columns are long enough that dense kernels pay go to the
+// supernodal factorisation: flops per entry of L at least this, CHOLMOD's
+// own default for the same choice (supernodal_switch). Below it, the
+// supernodes are a few columns wide and the simplicial factorisation is as
+// fast (docs/qp.md).
+constexpr double kSupernodalSwitch = 40.0;
+
 }  // namespace
 
 NormalEquations::NormalEquations() : common_(new cholmod_common) {
@@ -38,10 +45,10 @@ NormalEquations::NormalEquations() : common_(new cholmod_common) {
   // regularisation), not something to print.
   common_->print = 0;
   common_->error_handler = nullptr;
-  // Simplicial LLᵀ: CHOLMOD's supernodal factorisation runs its assembly on
-  // OpenMP threads and its kernels on the system BLAS, and on the stage
-  // QPs (supernodes of a few columns) that cost twice what it saved
-  // (docs/qp.md).
+  // Simplicial LLᵀ by CHOLMOD, or the supernodal one of supernodal_cholesky.h
+  // for factors with long columns (analyse()). Not CHOLMOD's supernodal
+  // factorisation: it runs its assembly on OpenMP threads and its kernels
+  // on the system BLAS (docs/qp.md).
   common_->supernodal = CHOLMOD_SIMPLICIAL;
   common_->final_ll = 1;
   // The matrix is handed over already in AMD order (analyse()), so that
@@ -69,7 +76,7 @@ bool NormalEquations::setup(const SparseMatrix& P, const SparseMatrix& A, bool r
   n_ = static_cast<int>(P.cols());
   m_ = static_cast<int>(A.rows());
   at_ = A.transpose();  // column r of at_ is row r of A
-  const bool analysed = !reuse || factor_ == nullptr;
+  const bool analysed = !reuse || matrix_ == nullptr;
   if (analysed) analyse(P);
   // The products a_rc · a_rj (c ≤ j), in the order analyse() placed them:
   // by column j, then by row r of column j, then by c along row r.
@@ -181,6 +188,18 @@ void NormalEquations::analyse(const SparseMatrix& P) {
   }
   factor_ = allocated(cholmod_analyze(matrix_, common_));
   rhs_ = allocated(cholmod_zeros(static_cast<std::size_t>(n_), 1, CHOLMOD_REAL, common_));
+  // The factor's flops per entry, from its column counts.
+  const auto* counts = static_cast<const int*>(factor_->ColCount);
+  double entries_of_l = 0.0, flops = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    entries_of_l += counts[j];
+    flops += static_cast<double>(counts[j]) * counts[j];
+  }
+  supernodal_ = flops >= kSupernodalSwitch * entries_of_l;
+  if (supernodal_) {
+    cholmod_free_factor(&factor_, common_);
+    supernodal_factor_.analyse(matrix_, common_);
+  }
 }
 
 bool NormalEquations::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta) {
@@ -193,6 +212,7 @@ bool NormalEquations::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd
   for (int r = 0; r < m_; ++r) w_[r] = 1.0 / (e[r] + delta);
   for (std::size_t k = 0; k < product_place_.size(); ++k)
     values[product_place_[k]] += w_[product_row_[k]] * product_[k];
+  if (supernodal_) return supernodal_factor_.factorize(matrix_);
   cholmod_factorize(matrix_, factor_, common_);
   return common_->status == CHOLMOD_OK && static_cast<int>(factor_->minor) == n_;
 }
@@ -205,9 +225,14 @@ void NormalEquations::solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const E
   x_.noalias() += A_->transpose() * ax_;
   auto* rhs = static_cast<double*>(rhs_->x);
   for (int k = 0; k < n_; ++k) rhs[k] = x_[order_[at(k)]];
-  if (cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &sol_, nullptr, &work_y_, &work_e_, common_) == 0)
-    throw std::bad_alloc();
-  const auto* sol = static_cast<const double*>(sol_->x);
+  const double* sol = rhs;
+  if (supernodal_) {
+    supernodal_factor_.solve(Eigen::Map<Eigen::VectorXd>(rhs, n_));
+  } else {
+    if (cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &sol_, nullptr, &work_y_, &work_e_, common_) == 0)
+      throw std::bad_alloc();
+    sol = static_cast<const double*>(sol_->x);
+  }
   for (int k = 0; k < n_; ++k) x[order_[at(k)]] = sol[k];
   // y = W(Ax − by).
   ax_.noalias() = *A_ * x;

@@ -3,7 +3,9 @@
 //
 //   N = P + Dx + ρI + Aᵀ W A,   W = (E + δI)⁻¹   (n square, positive definite)
 //
-// which CHOLMOD's simplicial LLᵀ factors. A position QP couples bodies only
+// which CHOLMOD's simplicial LLᵀ factors, or, where the factor's columns
+// are long (a large 3-D pile), the supernodal LLᵀ of supernodal_cholesky.h
+// on Eigen's dense kernels. A position QP couples bodies only
 // through its pairs (a row holds one body's variables and one pair's plane
 // variables), so N is the body-block matrix of the contact graph plus a
 // 3×3 block per pair, and the fill-reducing order (AMD) eliminates the pair
@@ -22,6 +24,7 @@
 #pragma once
 
 #include "oba/qp/problem.h"
+#include "oba/qp/supernodal_cholesky.h"
 
 #include <vector>
 
@@ -49,6 +52,9 @@ class NormalEquations {
   bool factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta);
 
   /// Solves the regularised K [x; y] = [bx; by]: N x = bx + AᵀW by, y = W(Ax − by).
+  /// Whether the last analysis chose the supernodal factorisation.
+  bool supernodal() const { return supernodal_; }
+
   void solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const Eigen::Ref<const Eigen::VectorXd>& by,
              Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y);
 
@@ -61,7 +67,9 @@ class NormalEquations {
   int n_ = 0, m_ = 0;
   cholmod_common_struct* common_;
   cholmod_sparse_struct* matrix_ = nullptr;  // upper triangle of N, CHOLMOD's storage
-  cholmod_factor_struct* factor_ = nullptr;
+  cholmod_factor_struct* factor_ = nullptr;  // the simplicial factor, or null
+  bool supernodal_ = false;                   // factored by supernodal_factor_ instead
+  SupernodalCholesky supernodal_factor_;
   cholmod_dense_struct *rhs_ = nullptr, *sol_ = nullptr, *work_y_ = nullptr, *work_e_ = nullptr;
   SparseMatrix at_;                  // Aᵀ: column r is row r of A
   std::vector<int> order_;           // N is stored as N(order_, order_) (AMD)
