@@ -166,8 +166,9 @@ function hybrid() {
 
 // Hourglass: 1000 frictionless spheres run through a 12-sided hourglass made of
 // flat plates (each the convex hull of its inner face and an outer copy).
-function hourglass() {
-  const N = 12, R = 1.0, r = 0.2, thick = 0.05, tn = Math.tan(Math.PI / N);
+// The glass of inner apothem R and neck r holds a count^3 grid of spheres.
+function hourglass(name = "hourglass", R = 1.0, r = 0.2, count = 10, frames = 2000) {
+  const N = 12, thick = 0.05, tn = Math.tan(Math.PI / N);
   const zFloor = 0, zLow = 1.2, zNeck = zLow + (R - r), zHigh = zNeck + (R - r), zTop = zHigh + 1.6;
   // A plate facing +x whose inner face runs from apothem a0 at z0 to a1 at z1.
   const plate = (name, a0, z0, a1, z1) => {
@@ -193,13 +194,16 @@ function hourglass() {
     bodies.push({ name: `${part}${i}`, kind: "static", shape: part, material: "glass", position: [0, 0, 0],
                   orientation: { axis: [0, 0, 1], degrees: r6((360 * i) / N) }, color: [0.7, 0.8, 0.9] });
   }
-  bodies.push({ name: "ball", shape: "ball", material: "glass", position: [-0.54, -0.54, zHigh + 0.2],
+  const corner = r6(-0.06 * (count - 1));
+  bodies.push({ name: "ball", shape: "ball", material: "glass", position: [corner, corner, zHigh + 0.2],
                 color: [0.93, 0.69, 0.13],
-                array: { count: [10, 10, 10], spacing: [0.12, 0.12, 0.12], jitter: { position: 0.005, seed: 1 } } });
-  write("hourglass", {
-    name: "hourglass",
-    description: `The paper's Hourglass (section 4): 1000 frictionless spheres of 10 cm (epsilon = 0.7, mu = 0) start in a 10 x 10 x 10 grid in the upper chamber of a 12-sided glass (inner apothem ${R} m, neck ${r} m, 45 degree funnels, 48 static plates) and run through the neck into the lower chamber.`,
-    gravity: [0, 0, -10], frame_time: FRAME, frames: 2000, materials: [glass], shapes, bodies });
+                array: { count: [count, count, count], spacing: [0.12, 0.12, 0.12], jitter: { position: 0.005, seed: 1 } } });
+  const description = name === "hourglass"
+    ? `The paper's Hourglass (section 4): 1000 frictionless spheres of 10 cm (epsilon = 0.7, mu = 0) start in a 10 x 10 x 10 grid in the upper chamber of a 12-sided glass (inner apothem ${R} m, neck ${r} m, 45 degree funnels, 48 static plates) and run through the neck into the lower chamber.`
+    : `A small Hourglass, the benchmark of the position loop on pressed sphere piles (docs/position-update.md): ${count ** 3} frictionless spheres of 10 cm (epsilon = 0.7, mu = 0) start in a ${count} x ${count} x ${count} grid in the upper chamber of a 12-sided glass (inner apothem ${R} m, neck ${r} m, 45 degree funnels, 48 static plates), land on the funnel together and pile up in it.`;
+  write(name, {
+    name, description,
+    gravity: [0, 0, -10], frame_time: FRAME, frames, materials: [glass], shapes, bodies });
 }
 
 // Robot: a pool of 300 convex and non-convex bodies in a bin, and an animated
@@ -376,5 +380,5 @@ function piles(name, nx, ny) {
     gravity: [0, 0, -10], frame_time: FRAME, frames: 150, materials: [wood], shapes, bodies });
 }
 
-cubejam(); wall(); jacks(); pendulum(); hybrid(); hourglass(); robot(); efficiency(); pile1000();
+cubejam(); wall(); jacks(); pendulum(); hybrid(); hourglass(); hourglass("sphere-funnel", 0.5, 0.1, 6, 60); robot(); efficiency(); pile1000();
 piles("many-piles", 5, 4); piles("one-pile", 1, 1);

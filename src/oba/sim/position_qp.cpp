@@ -226,9 +226,9 @@ bool PositionQp::carry_duals(const Layout& earlier, const Eigen::VectorXd& y_ear
 // the exact distance |c_b − c_a| grows as the centres slide past each other.
 // Without the bend in the model, the QP slides the spheres along the plane,
 // the next iteration finds them apart and brings them back, and the iterates
-// creep towards the optimum by a factor of about 1 − ρ/D per QP, where ρ
-// is how far the targets press into the contact: close to one for a sphere
-// deep in a pile (the Hourglass's slow frames, docs/position-update.md). The
+// creep towards the optimum by a factor of about ρ/D per QP, where ρ is how
+// far the targets press into the contact: close to one for a sphere deep in
+// a pile (the Hourglass's slow frames, docs/position-update.md). The
 // remedy is Newton's (the Hessian of the Lagrangian in sequential quadratic
 // programming): add −λ ∇²|c_b − c_a| = −(λ/D)(I − n nᵀ) on the centres'
 // relative motion, with λ the pair's load from the last QP and D the centres'
