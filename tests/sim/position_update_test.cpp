@@ -73,6 +73,32 @@ TEST(PositionUpdate, LookAheadCountsOnlyMotionTowardsEachOther) {
   }
 }
 
+// A ball pressed deep into a fixed ball, its target 9 cm inside the contact
+// of two 10 cm balls and off the centres' line: the optimum is the target
+// pushed out radially to the centres' distance D. Without the curvature of
+// the pair in the QP (PositionQp::add_curvature), the iterates creep to it
+// by ρ/D = 0.9 a QP; with the bend kept whole, which the fixed ball allows
+// (it bends only the moving ball's block), the loop needs a few QPs (23
+// when such pairs were counted like pairs of two moving bodies).
+TEST(PositionUpdate, BallPressedDeepIntoAFixedBallConvergesInAFewQps) {
+  const Shape ball = Shape::build({ConvexPart::make_sphere(Vec3::Zero(), 0.05)}).value();
+  World w = test::empty_world(Vec3::Zero());
+  const int under = test::add_body(w, ball, Vec3::Zero());
+  w.bodies[static_cast<size_t>(under)].kind = BodyKind::kStatic;
+  const int top = test::add_body(w, ball, Vec3(0.005, 0.0, 0.1002));
+  PositionTargets t = targets_at_current(w);
+  t.pose[static_cast<size_t>(top)].position = Vec3(0.005, 0.0, 0.0102);
+  PositionUpdate update(qp::Backend::Oba);
+  const PositionUpdateStats stats = update.run(w, t);
+  const Vec3 target = t.pose[static_cast<size_t>(top)].position;
+  const Vec3 optimum = 0.1 * target.normalized();
+  EXPECT_NEAR((w.bodies[static_cast<size_t>(top)].x - optimum).norm(), 0.0, 1e-5);
+  EXPECT_GE(w.bodies[static_cast<size_t>(top)].x.norm(), 0.1 * (1.0 - 1e-6));
+  EXPECT_TRUE(collision::find_overlaps(w, 1e-7).empty());
+  EXPECT_FALSE(stats.hit_iteration_cap);
+  EXPECT_LE(stats.iterations, 8);
+}
+
 // A solver that reports the n-th solve infeasible, then defers to Clp's
 // neighbour, the oba backend.
 class FailingSolver : public qp::Solver {

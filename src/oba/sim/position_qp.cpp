@@ -239,13 +239,17 @@ void PositionQp::add_curvature(const World& world, std::span<const ClosePair> pa
   Vec3 ca, cb;
   for (const ClosePair& pair : pairs) {
     if (pair.load <= 0.0 || !sphere_centres(world, pair, ca, cb)) continue;
-    const double bend = pair.load / (cb - ca).norm();
+    // A pair with a body that cannot move bends the other one's block by P
+    // alone, where a pair of two moving bodies may take up to 2P from each.
+    const bool both_move = layout_.body_var[static_cast<size_t>(pair.parts.body_a)] >= 0 &&
+                           layout_.body_var[static_cast<size_t>(pair.parts.body_b)] >= 0;
+    const double bend = (both_move ? 1.0 : 0.5) * pair.load / (cb - ca).norm();
     press_[static_cast<size_t>(pair.parts.body_a)] += bend;
     press_[static_cast<size_t>(pair.parts.body_b)] += bend;
   }
-  // [P −P; −P P] ⪯ 2 (P ⊕ P): a body whose pairs' bends sum to at most
-  // kCurvatureShare of its weight w keeps (1 − kCurvatureShare) 2w of its
-  // curvature 2w.
+  // [P −P; −P P] ⪯ 2 (P ⊕ P): a body whose pairs' bends (halved for pairs
+  // with a body that cannot move) sum to at most kCurvatureShare of its
+  // weight w keeps (1 − kCurvatureShare) 2w of its curvature 2w.
   auto share = [&](int body) {
     const Body& b = world.bodies[static_cast<size_t>(body)];
     const double press = press_[static_cast<size_t>(body)];
