@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <span>
 #include <utility>
 
 #include "oba/geometry/rotation.h"
@@ -39,6 +40,35 @@ Vec3 velocity_product_terms(const Body& b, const Vec3& point) {
 // (docs/contact-response.md)
 Vec3 acceleration_cone_side(const collision::Contact& c, double mu, int h) {
   return c.n / mu + cone_side_direction(c, h);
+}
+
+// Two solves in a row whose (24) moves have a cosine at least this are taken
+// as one linear contraction along a fixed direction.
+constexpr double kParallelMoves = 0.9;
+// Nor further than 20 moves' worth (ρ ≤ 0.95): a ratio near 1 is a series
+// that has not set in.
+constexpr double kLargestRatio = 0.95;
+
+// The factor on this solve's tip moves that lands where their geometric
+// series ends: 1/(1 − ρ), when the same contacts are side cases as in the
+// last solve and the moves, as one vector, are parallel to the last ones,
+// with ρ the ratio of the two. With the active set held, (24) is an affine
+// map of the tips; when one direction dominates (a body sliding on all its
+// contacts alike: the moves keep their direction and shrink by ρ ≈ 0.3 per
+// solve in the Stack) this lands on its fixed point. Otherwise 1: the plain
+// step of (24).
+double extrapolation(std::span<const Vec3> moves, std::span<const Vec3> last_moves, std::span<const char> side,
+                     std::span<const char> last_side) {
+  if (!std::equal(side.begin(), side.end(), last_side.begin(), last_side.end())) return 1.0;
+  double mm = 0.0, ml = 0.0, ll = 0.0;
+  for (size_t i = 0; i < moves.size(); ++i) {
+    mm += moves[i].squaredNorm();
+    ml += moves[i].dot(last_moves[i]);
+    ll += last_moves[i].squaredNorm();
+  }
+  if (!(ml > kParallelMoves * std::sqrt(mm * ll))) return 1.0;
+  const double rho = ml / ll;
+  return rho <= kLargestRatio ? 1.0 / (1.0 - rho) : 1.0;
 }
 
 }  // namespace
@@ -163,12 +193,14 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
   // Tips: the relative acceleration that halts each contact in one frame.
   tips_.resize(contacts.size());
   friction_.resize(contacts.size());
+  visible_move_.resize(contacts.size());
   for (size_t i = 0; i < contacts.size(); ++i) {
     const collision::Contact& c = contacts[i];
     tips_[i] = -relative_contact_velocity(world, c) / dt;
     const Body& any_a = world.bodies[static_cast<size_t>(c.body_a >= 0 ? c.body_a : c.body_b)];
     const Body& any_b = world.bodies[static_cast<size_t>(c.body_b >= 0 ? c.body_b : c.body_a)];
     friction_[i] = combined_friction(world.material_of(any_a), world.material_of(any_b));
+    visible_move_[i] = world.settings.solver.overlap_tolerance * smaller_diameter(world, c) / (dt * dt);
   }
 
   // The cone iteration. The problem is built once: between solves only the
@@ -176,9 +208,15 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
   // are rewritten in place and the QP layer keeps its symbolic analysis.
   // Each re-solve starts from the previous solution (the warm start cuts the
   // interior-point iterations by about a quarter here). The iteration stops
-  // when no side case is left, or when no tip moved by more than the
-  // tolerance of the tight/slack test: a smaller move is below what that
-  // test resolves, and the iteration would only creep at that level
+  // when no side case is left, or when no tip moved by more than what one
+  // frame can show: a tip move Δ changes its contact's acceleration by about
+  // Δ, and the point's path over the frame by ½ Δ Δt²; the moves still to
+  // come add up to at most ρ/(1 − ρ) ≈ 2.3 Δ (ρ ≤ 0.7 per solve, traced in
+  // the Stack), so a move below overlap tolerance × diameter / Δt² leaves
+  // every contact point within about the overlap tolerance of where the
+  // converged iteration puts it, and the lift μ times the tangential error
+  // of a contact left on its cone's side within a third of it. Nor below
+  // the tolerance of the tight/slack test, which no smaller move can pass
   // (docs/contact-response.md).
   const int iterations = std::max(1, world.settings.solver.acceleration_iterations);
   qp::Result result, solved_result;
@@ -210,6 +248,7 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
     options.guess_y = &guess_y_;
     options.guess_z = &guess_z_;
   }
+  bool extrapolated = false;  // the last tip update was extrapolated
   for (int it = 0; it < iterations; ++it) {
     if (it > 0) {
       options.guess_x = options.guess_y = options.guess_z = nullptr;
@@ -230,9 +269,14 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
     // the next solve overwrites `result` whole.
     std::swap(solved_result, result);
     for (size_t i = 0; i < contacts.size(); ++i) contact_accel_[i] = solved_result.x.segment<3>(contact_var_[i]);
-    // Classify each cone: tip (all rows tight), interior (all slack), or side.
+    // Classify each cone: tip (all rows tight), interior (all slack), or
+    // side, whose tip (24) moves under a(q).
     int side_cases = 0;
-    bool moved = false;  // a tip moved by more than the classification tolerance
+    bool moved = false;  // a tip moved by more than the stopping rule lets pass
+    std::swap(moves_, last_moves_);
+    std::swap(side_, last_side_);
+    moves_.assign(contacts.size(), Vec3::Zero());
+    side_.assign(contacts.size(), 0);
     for (size_t i = 0; i < contacts.size(); ++i) {
       if (friction_[i] <= 0.0) continue;
       const collision::Contact& c = contacts[i];
@@ -245,15 +289,25 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
       }
       if (tight > 0 && tight < 8) {
         ++side_cases;
-        const Vec3 tip = contact_accel_[i] - c.n.dot(contact_accel_[i]) * c.n;  // (24)
-        if ((tip - tips_[i]).norm() > tol) moved = true;
-        tips_[i] = tip;
-        for (int h = 0; h < 8; ++h)
-          problem_.l[cone_row_[i] + h] = acceleration_cone_side(c, friction_[i], h).dot(tips_[i]);
+        side_[i] = 1;
+        moves_[i] = contact_accel_[i] - c.n.dot(contact_accel_[i]) * c.n - tips_[i];  // (24)
+        if (moves_[i].norm() > std::max(tol, visible_move_[i])) moved = true;
       }
     }
     stats.side_cases = side_cases;
     if (side_cases == 0 || !moved) break;
+    // The first solve's moves drop the tips' normal parts (â(q) starts at
+    // −v_rel/Δt): no series to extrapolate there. Nor right after an
+    // extrapolation, whose jump the next pair of moves would straddle.
+    double step = 1.0;
+    if (it > 0 && !extrapolated) step = extrapolation(moves_, last_moves_, side_, last_side_);
+    extrapolated = step != 1.0;
+    for (size_t i = 0; i < contacts.size(); ++i) {
+      if (!side_[i]) continue;
+      tips_[i] += step * moves_[i];
+      for (int h = 0; h < 8; ++h)
+        problem_.l[cone_row_[i] + h] = acceleration_cone_side(contacts[i], friction_[i], h).dot(tips_[i]);
+    }
   }
   if (solved && remembers) memory_.remember(world, contacts, blocks_, solved_result);
   if (solved) {

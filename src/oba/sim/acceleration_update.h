@@ -92,6 +92,9 @@ class AccelerationUpdate {
   std::vector<collision::Contact> static_contacts_;  // those of the last call's contacts that carry force
   std::vector<Vec3> tips_;         // â(q) per contact
   std::vector<double> friction_;   // μ per contact
+  std::vector<double> visible_move_;  // per contact, the least tip move the iteration goes on for
+  std::vector<Vec3> moves_, last_moves_;  // (24)'s tip move per contact in this and the last solve, 0 off the side
+  std::vector<char> side_, last_side_;    // per contact, a side case in this and the last solve
   std::vector<int> contact_var_;   // first variable of a(q) per contact
   std::vector<int> cone_row_;      // first of the 8 cone rows per contact, -1 if frictionless
   std::vector<ContactBlock> blocks_;  // a(q) and its rows (21), cone per contact

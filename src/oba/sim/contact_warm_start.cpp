@@ -1,7 +1,8 @@
 #include "oba/sim/contact_warm_start.h"
 
 #include <algorithm>
-#include <limits>
+
+#include "oba/sim/response_bodies.h"
 
 namespace oba {
 namespace {
@@ -17,11 +18,7 @@ Vec3 local_point(const World& world, const collision::Contact& c) {
 }
 
 double match_distance(const World& world, const collision::Contact& c) {
-  double diameter = std::numeric_limits<double>::infinity();
-  for (int body : {c.body_a, c.body_b}) {
-    if (body >= 0) diameter = std::min(diameter, world.shape_of(world.bodies[static_cast<size_t>(body)]).diameter());
-  }
-  return ContactWarmStart::kMatchShare * diameter;
+  return ContactWarmStart::kMatchShare * smaller_diameter(world, c);
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "oba/sim/response_bodies.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace oba {
 
 Vec3 relative_contact_velocity(const World& world, const collision::Contact& c) {
@@ -7,6 +10,14 @@ Vec3 relative_contact_velocity(const World& world, const collision::Contact& c) 
   if (c.body_b >= 0) rel += world.bodies[static_cast<size_t>(c.body_b)].point_velocity(c.point);
   if (c.body_a >= 0) rel -= world.bodies[static_cast<size_t>(c.body_a)].point_velocity(c.point);
   return rel;
+}
+
+double smaller_diameter(const World& world, const collision::Contact& c) {
+  double diameter = std::numeric_limits<double>::infinity();
+  for (int body : {c.body_a, c.body_b}) {
+    if (body >= 0) diameter = std::min(diameter, world.shape_of(world.bodies[static_cast<size_t>(body)]).diameter());
+  }
+  return diameter;
 }
 
 void ResponseBodies::collect(const World& world, std::span<const collision::Contact> contacts,

@@ -23,6 +23,10 @@ inline constexpr double kStaticVelocity = 1e-6;
 // before its projection on n (a side of -1 is the world, at rest).
 Vec3 relative_contact_velocity(const World& world, const collision::Contact& c);
 
+// The smaller diameter of a contact's two bodies (the world has none): the
+// length the stages' tolerances are relative to.
+double smaller_diameter(const World& world, const collision::Contact& c);
+
 class ResponseBodies {
  public:
   // Numbers the dynamic bodies of `contacts` and of `joints`, in body order,
