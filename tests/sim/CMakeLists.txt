@@ -7,6 +7,7 @@ oba_add_test(sim_tests
     free_flight_test.cpp
     simulation_test.cpp
     response_test.cpp
+    cone_iteration_test.cpp
     frame_test.cpp
     position_update_test.cpp
     random_scenes_test.cpp

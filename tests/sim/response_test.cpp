@@ -125,6 +125,47 @@ TEST(AccelerationUpdate, CubeSlidesDownASteepInclineAtCoulombRate) {
   EXPECT_LT(std::abs(a.dot(s.normal)), 0.1);
 }
 
+// A cube sliding and spinning down a steep incline of high friction: its
+// four corners slide in different directions, coupled through the cube, and
+// the tip moves shrink slowly (μ²/(1 + μ²) ≈ 0.59 per solve for μ = 1.2).
+// The iteration stops when no tip moves by overlap tolerance × diameter /
+// Δt² (acceleration_update.cpp); its answer moves the cube within a few
+// overlap tolerances, over one frame, of where the iteration run to the
+// tight/slack tolerance (overlap tolerance 0) moves it, in fewer solves
+// (29 against 40).
+TEST(AccelerationUpdate, ConeIterationStopsWithinAFramesToleranceOfItsFixedPoint) {
+  const double theta = 55.0 * std::numbers::pi / 180.0, mu = 1.2;
+  struct Answer {
+    Vec3 a, alpha, normal;
+    AccelerationUpdateStats stats;
+  };
+  const double tolerance = test::empty_world().settings.solver.overlap_tolerance;
+  auto solve = [&](double overlap_tolerance) {
+    CubeOnSlab s = cube_on_slab(theta, mu);
+    s.world.settings.solver.overlap_tolerance = overlap_tolerance;
+    s.world.settings.solver.acceleration_iterations = 1000;
+    Body& cube = s.world.bodies[1];
+    cube.p = cube.mass * (0.3 * s.downhill + 0.2 * s.normal.cross(s.downhill));
+    cube.l = cube.inertia_world() * (1.5 * s.normal);
+    AccelerationUpdate update(qp::Backend::Oba);
+    const AccelerationUpdateStats stats = update.apply(s.world, s.contacts);
+    return Answer{cube.a, cube.alpha, s.normal, stats};
+  };
+  const Answer fixed_point = solve(0.0);
+  const Answer answer = solve(tolerance);
+  EXPECT_EQ(fixed_point.stats.side_cases, 0);
+  EXPECT_GE(fixed_point.stats.qps, 4);
+  EXPECT_LT(answer.stats.qps, fixed_point.stats.qps);
+  const double dt = test::empty_world().settings.frame_time, diameter = std::sqrt(3.0);
+  // The moves still to come sum to at most 2.3 times the last (ρ ≤ 0.7).
+  const double allowed = 3.0 * tolerance * diameter;
+  EXPECT_LE((answer.a - fixed_point.a).norm() * dt * dt, allowed);
+  EXPECT_LE((answer.alpha - fixed_point.alpha).norm() * 0.5 * diameter * dt * dt, allowed);
+  // Still sliding, not lifted off the incline.
+  EXPECT_LT(std::abs(answer.a.dot(answer.normal)), 0.1);
+  EXPECT_GT(answer.a.norm(), 0.1);
+}
+
 TEST(AccelerationUpdate, FrictionlessInclineGivesGSinTheta) {
   const double theta = 0.4;
   CubeOnSlab s = cube_on_slab(theta, 0.0);
