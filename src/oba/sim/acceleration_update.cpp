@@ -214,8 +214,8 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
   // come add up to at most ρ/(1 − ρ) ≈ 2.3 Δ (ρ ≤ 0.7 per solve, traced in
   // the Stack), so a move below overlap tolerance × diameter / Δt² leaves
   // every contact point within about the overlap tolerance of where the
-  // converged iteration puts it, and the lift μ times the tangential error
-  // of a contact left on its cone's side within a third of it. Nor below
+  // converged iteration puts it, and a contact left on its cone's side
+  // lifted (μ times its tangential error) by μ times that. Nor below
   // the tolerance of the tight/slack test, which no smaller move can pass
   // (docs/contact-response.md).
   const int iterations = std::max(1, world.settings.solver.acceleration_iterations);

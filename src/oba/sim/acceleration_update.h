@@ -18,8 +18,10 @@
 // some tight and some slack (the non-physical "side" case), has its tip
 // moved under a(q): â(q) ← a(q) − (n·a(q)) n (24), and the QP is solved
 // again, at most `acceleration_iterations` times (20 by default; the paper
-// used 3), until no side case is left or no tip moved by more than the
-// tolerance of the tight/slack test. The QP is built once per call: re-solves
+// used 3), until no side case is left or no tip moved by what one frame can
+// show (overlap tolerance × diameter / Δt²). Tip moves that keep their
+// direction from one solve to the next are extrapolated to the end of their
+// geometric series. The QP is built once per call: re-solves
 // rewrite the moved cones' row bounds and start from the previous solution's
 // active set (qp::polish_guess), then its interior point. The first solve
 // of a frame starts from the last frame's solution, carried per contact
