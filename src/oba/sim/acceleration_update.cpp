@@ -296,8 +296,9 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
     }
     stats.side_cases = side_cases;
     if (side_cases == 0 || !moved) break;
-    // The first solve's moves drop the tips' normal parts (â(q) starts at
-    // −v_rel/Δt): no series to extrapolate there. Nor right after an
+    // Not after the first solve, which has no last moves (and its moves drop
+    // the tips' normal parts, â(q) starting at −v_rel/Δt, so the second
+    // solve's are seldom parallel to them). Nor right after an
     // extrapolation, whose jump the next pair of moves would straddle.
     double step = 1.0;
     if (it > 0 && !extrapolated) step = extrapolation(moves_, last_moves_, side_, last_side_);
