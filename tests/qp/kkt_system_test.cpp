@@ -62,7 +62,7 @@ TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
     Eigen::VectorXd bx(n), by(m);
     for (int j = 0; j < n; ++j) bx[j] = std::sin(1.0 + trial * 17 + j) * std::pow(10.0, trial - 2);
     for (int i = 0; i < m; ++i) by[i] = std::cos(2.0 + trial * 13 + i);
-    Eigen::VectorXd x, y;
+    Eigen::VectorXd x(n), y(m);
     const double reported = kkt.solve(bx, by, x, y);
     Eigen::VectorXd sol(n + m), b(n + m);
     sol << x, y;
@@ -76,7 +76,7 @@ TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
     EXPECT_LE(reported, (1e-14 + 1e-13 * b_norm) / std::max(1.0, b_norm)) << "trial " << trial;
 
     // Same inputs, bit-identical outputs.
-    Eigen::VectorXd x2, y2;
+    Eigen::VectorXd x2(n), y2(m);
     kkt.solve(bx, by, x2, y2);
     EXPECT_EQ(0, std::memcmp(x.data(), x2.data(), sizeof(double) * n));
     EXPECT_EQ(0, std::memcmp(y.data(), y2.data(), sizeof(double) * m));
@@ -100,7 +100,7 @@ TEST_P(KktSystemForms, KeepsTheAnalysisWhileThePatternHolds) {
   EXPECT_EQ(kkt.analyses(), 1);
   const Eigen::VectorXd dx = Eigen::VectorXd::Constant(3, 0.5), e = Eigen::VectorXd::Constant(2, 0.25);
   ASSERT_TRUE(kkt.factorize(dx, e, 1e-10, 1e-10));
-  Eigen::VectorXd bx(3), by(2), x, y;
+  Eigen::VectorXd bx(3), by(2), x(3), y(2);
   bx << 1.0, -2.0, 0.5;
   by << 0.25, 1.0;
   kkt.solve(bx, by, x, y);

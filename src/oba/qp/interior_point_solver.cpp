@@ -330,8 +330,10 @@ void InteriorPointSolver::start_iterate(const Problem& problem) {
   }
   for (Eigen::VectorXd* vec : {&s_lo_, &z_lo_, &s_hi_, &z_hi_, &v_, &r_lo_, &r_hi_, &r_eq_, &xi_, &dv_, &rc_lo_, &rc_hi_})
     vec->setZero(total_);
-  for (Direction* d : {&affine_, &combined_})
+  for (Direction* d : {&affine_, &combined_}) {
+    d->x.setZero(n);
     for (Eigen::VectorXd* vec : {&d->y_eq, &d->s_lo, &d->z_lo, &d->s_hi, &d->z_hi}) vec->setZero(total_);
+  }
   r_d_.setZero(n);
   dx_diag_.setZero(n);
   bx_.setZero(n);

@@ -9,6 +9,12 @@ namespace oba::qp {
 
 namespace {
 
+// Refinement stops at this relative residual, or, once the residual is below
+// kSlowAccuracy, at the first step that does not cut it by kStopRatio.
+constexpr double kRefinementTolerance = 1e-15;
+constexpr double kSlowAccuracy = 1e-14;
+constexpr double kStopRatio = 2.0;
+
 bool same_pattern(const SparseMatrix& M, const std::vector<int>& outer, const std::vector<int>& inner) {
   const auto nnz = static_cast<std::size_t>(M.nonZeros());
   return outer.size() == static_cast<std::size_t>(M.outerSize()) + 1 && inner.size() == nnz &&
@@ -23,14 +29,17 @@ void remember_pattern(const SparseMatrix& M, std::vector<int>& outer, std::vecto
 
 }  // namespace
 
+bool KktSystem::analysed_for(const SparseMatrix& P, const SparseMatrix& A, LinearSystem form) const {
+  return analysed_ && form == form_ && same_pattern(P, p_outer_, p_inner_) && same_pattern(A, a_outer_, a_inner_);
+}
+
 void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A, LinearSystem form) {
   P_ = &P;
   A_ = &A;
   n_ = static_cast<int>(P.cols());
   m_ = static_cast<int>(A.rows());
   const int size = n_ + m_;
-  const bool reuse = analysed_ && form == form_ && same_pattern(P, p_outer_, p_inner_) &&
-                     same_pattern(A, a_outer_, a_inner_);
+  const bool reuse = analysed_for(P, A, form);
   form_ = form;
   if (form == LinearSystem::NormalEquations) {
     if (normal_.setup(P, A, reuse)) ++analyses_;
@@ -53,16 +62,31 @@ void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A, LinearSystem
 void KktSystem::setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& A, bool reuse) {
   const int size = n_ + m_;
 
+  // Rows of A (A's transpose, compressed by row), for the columns of Aᵀ.
+  row_outer_.assign(static_cast<std::size_t>(m_) + 1, 0);
+  for (int j = 0; j < n_; ++j)
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it) ++row_outer_[static_cast<std::size_t>(it.row()) + 1];
+  for (int i = 0; i < m_; ++i) row_outer_[static_cast<std::size_t>(i) + 1] += row_outer_[static_cast<std::size_t>(i)];
+  row_fill_.assign(row_outer_.begin(), row_outer_.end() - 1);
+  row_col_.resize(static_cast<std::size_t>(A.nonZeros()));
+  row_value_.resize(static_cast<std::size_t>(A.nonZeros()));
+  for (int j = 0; j < n_; ++j)
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
+      const auto slot = static_cast<std::size_t>(row_fill_[static_cast<std::size_t>(it.row())]++);
+      row_col_[slot] = j;
+      row_value_[slot] = it.value();
+    }
+
   // Unpermuted upper triangle of K, every diagonal entry present. Column j < n
   // holds P's column j; column n+i holds row i of A (a column of Aᵀ).
-  const SparseMatrix at = A.transpose();
-  SparseMatrix k(size, size);
+  SparseMatrix& k = unpermuted_;
+  k.resize(size, size);  // keeps its storage when the size is the same
   k.resizeNonZeros(P.nonZeros() + A.nonZeros() + size);
   int* outer = k.outerIndexPtr();
   int* inner = k.innerIndexPtr();
   double* value = k.valuePtr();
-  std::vector<int> diagonal_index(static_cast<std::size_t>(size));
-  base_diagonal_.setZero(size);
+  diagonal_index_.resize(static_cast<std::size_t>(size));
+  grown_head(base_diagonal_, size).setZero();
   int pos = 0;
   for (int j = 0; j < n_; ++j) {
     outer[j] = pos;
@@ -74,17 +98,17 @@ void KktSystem::setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& 
       inner[pos] = static_cast<int>(it.row());
       value[pos++] = it.value();
     }
-    diagonal_index[static_cast<std::size_t>(j)] = pos;
+    diagonal_index_[static_cast<std::size_t>(j)] = pos;
     inner[pos] = j;
     value[pos++] = 0.0;
   }
   for (int i = 0; i < m_; ++i) {
     outer[n_ + i] = pos;
-    for (SparseMatrix::InnerIterator it(at, i); it; ++it) {
-      inner[pos] = static_cast<int>(it.row());
-      value[pos++] = it.value();
+    for (int q = row_outer_[static_cast<std::size_t>(i)]; q < row_outer_[static_cast<std::size_t>(i) + 1]; ++q) {
+      inner[pos] = row_col_[static_cast<std::size_t>(q)];
+      value[pos++] = row_value_[static_cast<std::size_t>(q)];
     }
-    diagonal_index[static_cast<std::size_t>(n_ + i)] = pos;
+    diagonal_index_[static_cast<std::size_t>(n_ + i)] = pos;
     inner[pos] = n_ + i;
     value[pos++] = 0.0;
   }
@@ -113,17 +137,18 @@ void KktSystem::setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& 
   for (int q = 0; q < pos; ++q) kkt_values[value_map_[static_cast<std::size_t>(q)]] = value[q];
   diag_position_.resize(static_cast<std::size_t>(size));
   for (int c = 0; c < size; ++c)
-    diag_position_[static_cast<std::size_t>(c)] = value_map_[static_cast<std::size_t>(diagonal_index[static_cast<std::size_t>(c)])];
+    diag_position_[static_cast<std::size_t>(c)] = value_map_[static_cast<std::size_t>(diagonal_index_[static_cast<std::size_t>(c)])];
 }
 
-bool KktSystem::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta) {
-  dx_ = dx;
-  e_ = e;
+bool KktSystem::factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const Eigen::VectorXd> e, double rho,
+                          double delta) {
+  grown_head(dx_, n_) = dx;
+  grown_head(e_, m_) = e;
   if (form_ == LinearSystem::NormalEquations) return normal_.factorize(dx, e, rho, delta);
   double* values = kkt_.valuePtr();
   for (int j = 0; j < n_; ++j) values[diag_position_[static_cast<std::size_t>(j)]] = base_diagonal_[j] + dx[j] + rho;
   for (int i = 0; i < m_; ++i) values[diag_position_[static_cast<std::size_t>(n_ + i)]] = -(e[i] + delta);
-  ldlt_.factorize(kkt_);
+  ldlt_.factorize_in_order(kkt_);
   if (ldlt_.info() != Eigen::Success) return false;
   // Quasi-definite inertia: exactly n positive pivots. Anything else means
   // the factorisation lost the structure to rounding (or P is not PSD).
@@ -138,10 +163,10 @@ bool KktSystem::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, d
 
 void KktSystem::multiply_unregularised(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
   out.head(n_).noalias() = P_->selfadjointView<Eigen::Upper>() * v.head(n_);
-  out.head(n_) += dx_.cwiseProduct(v.head(n_));
+  out.head(n_) += dx_.head(n_).cwiseProduct(v.head(n_));
   out.head(n_).noalias() += A_->transpose() * v.tail(m_);
   out.tail(m_).noalias() = *A_ * v.head(n_);
-  out.tail(m_) -= e_.cwiseProduct(v.tail(m_));
+  out.tail(m_) -= e_.head(m_).cwiseProduct(v.tail(m_));
 }
 
 void KktSystem::solve_regularised() {
@@ -155,26 +180,31 @@ void KktSystem::solve_regularised() {
   correction_.swap(permuted_);
 }
 
-double KktSystem::solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Eigen::VectorXd& x, Eigen::VectorXd& y,
-                        int max_refinement_steps) {
+double KktSystem::solve(Eigen::Ref<const Eigen::VectorXd> bx, Eigen::Ref<const Eigen::VectorXd> by,
+                        Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y, int max_refinement_steps) {
   rhs_.head(n_) = bx;
   rhs_.tail(m_) = by;
   const double scale = std::max(1.0, rhs_.lpNorm<Eigen::Infinity>());
   sol_.setZero();
   residual_ = rhs_;
   double error = residual_.lpNorm<Eigen::Infinity>() / scale;
-  for (int step = 0; step <= max_refinement_steps && error > 1e-15; ++step) {
+  for (int step = 0; step <= max_refinement_steps && error > kRefinementTolerance; ++step) {
     solve_regularised();
     sol_ += correction_;
     multiply_unregularised(sol_, product_);
     residual_ = rhs_ - product_;
     const double next = residual_.lpNorm<Eigen::Infinity>() / scale;
-    // Refinement converges linearly; once it stalls, further steps only add noise.
+    // Refinement converges linearly; once it stalls, further steps only add
+    // noise. Dependent active rows (a face's vertices on a flat part), whose
+    // E + δ is nearly all δ, converge at a ratio near 1 from about 1e-13 on:
+    // there each step costs a solve for digits that nothing downstream reads.
     if (next >= error && step > 0) {
       error = next;
       break;
     }
+    const bool slow = step > 0 && next * kStopRatio > error;
     error = next;
+    if (slow && error <= kSlowAccuracy) break;
   }
   x = sol_.head(n_);
   y = sol_.tail(m_);

@@ -34,6 +34,14 @@
 
 namespace oba::qp {
 
+// SimplicialLDLT of a matrix already in its elimination order (NaturalOrdering),
+// factored in place: Eigen's factorize() would first copy it into a fresh
+// matrix, an allocation per factorisation.
+class InOrderLdlt : public Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> {
+ public:
+  void factorize_in_order(const SparseMatrix& a) { factorize_preordered<true>(a); }
+};
+
 class KktSystem {
  public:
   /// Prepares for matrices P (n×n, upper triangle) and A (m×n), factored in
@@ -44,13 +52,16 @@ class KktSystem {
   /// Factors K for the given diagonals. Returns false when the factorisation
   /// broke down (a zero pivot, or pivots of the wrong sign: K is not
   /// quasi-definite in floating point); the caller raises ρ, δ and retries.
-  bool factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta);
+  bool factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const Eigen::VectorXd> e, double rho, double delta);
 
   /// Solves K₀ [x; y] = [bx; by] with K₀ the unregularised matrix (ρ = δ = 0),
   /// by the regularised factorisation plus iterative refinement. Returns the
   /// relative residual ‖K₀ sol − b‖∞ / max(1, ‖b‖∞) reached.
-  double solve(const Eigen::VectorXd& bx, const Eigen::VectorXd& by, Eigen::VectorXd& x, Eigen::VectorXd& y,
-               int max_refinement_steps = 10);
+  double solve(Eigen::Ref<const Eigen::VectorXd> bx, Eigen::Ref<const Eigen::VectorXd> by, Eigen::Ref<Eigen::VectorXd> x,
+               Eigen::Ref<Eigen::VectorXd> y, int max_refinement_steps = 10);
+
+  /// Whether setup(P, A, form) would keep the present analysis.
+  bool analysed_for(const SparseMatrix& P, const SparseMatrix& A, LinearSystem form = LinearSystem::QuasiDefinite) const;
 
   /// Number of symbolic analyses done so far (tests check the re-use).
   int analyses() const { return analyses_; }
@@ -67,13 +78,17 @@ class KktSystem {
   int n_ = 0, m_ = 0;
   const SparseMatrix* P_ = nullptr;
   const SparseMatrix* A_ = nullptr;
+  SparseMatrix unpermuted_;          // upper triangle of K in the original order
   SparseMatrix kkt_;                 // permuted upper triangle of K
+  std::vector<int> row_outer_, row_fill_, row_col_;  // A compressed by row
+  std::vector<double> row_value_;
+  std::vector<int> diagonal_index_;  // place of K(k,k) in unpermuted_
   std::vector<int> value_map_;       // entry of the unpermuted K -> place in kkt_'s values
   std::vector<int> diag_position_;   // place of K(k,k) in kkt_'s values, k in original order
   Eigen::VectorXd base_diagonal_;    // diagonal of [P 0; 0 0]
-  Eigen::VectorXd dx_, e_;           // current diagonals, for refinement
+  Eigen::VectorXd dx_, e_;           // current diagonals (heads), for refinement
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm_, perm_inverse_;
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
+  InOrderLdlt ldlt_;
   // Patterns of the last setup, to detect re-use.
   std::vector<int> p_outer_, p_inner_, a_outer_, a_inner_;
   bool analysed_ = false;

@@ -60,7 +60,7 @@ NormalEquations::~NormalEquations() {
 void NormalEquations::release() {
   cholmod_free_sparse(&matrix_, common_);
   cholmod_free_factor(&factor_, common_);
-  for (cholmod_dense** d : {&rhs_, &sol_, &work_y_, &work_e_}) cholmod_free_dense(d, common_);
+  cholmod_free_dense(&rhs_, common_);
 }
 
 bool NormalEquations::setup(const SparseMatrix& P, const SparseMatrix& A, bool reuse) {
@@ -183,7 +183,8 @@ void NormalEquations::analyse(const SparseMatrix& P) {
   rhs_ = allocated(cholmod_zeros(static_cast<std::size_t>(n_), 1, CHOLMOD_REAL, common_));
 }
 
-bool NormalEquations::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta) {
+bool NormalEquations::factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const Eigen::VectorXd> e, double rho,
+                                double delta) {
   rho = std::max(rho, kMinPrimalRegularisation);
   auto* values = static_cast<double*>(matrix_->x);
   std::fill(values, values + static_cast<int*>(matrix_->p)[n_], 0.0);
@@ -194,7 +195,8 @@ bool NormalEquations::factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd
   for (std::size_t k = 0; k < product_place_.size(); ++k)
     values[product_place_[k]] += w_[product_row_[k]] * product_[k];
   cholmod_factorize(matrix_, factor_, common_);
-  return common_->status == CHOLMOD_OK && static_cast<int>(factor_->minor) == n_;
+  return common_->status == CHOLMOD_OK && static_cast<int>(factor_->minor) == n_ && factor_->is_ll != 0 &&
+         factor_->is_super == 0;
 }
 
 void NormalEquations::solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const Eigen::Ref<const Eigen::VectorXd>& by,
@@ -203,12 +205,27 @@ void NormalEquations::solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const E
   ax_ = w_.cwiseProduct(by);
   x_ = bx;
   x_.noalias() += A_->transpose() * ax_;
-  auto* rhs = static_cast<double*>(rhs_->x);
-  for (int k = 0; k < n_; ++k) rhs[k] = x_[order_[at(k)]];
-  if (cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &sol_, nullptr, &work_y_, &work_e_, common_) == 0)
-    throw std::bad_alloc();
-  const auto* sol = static_cast<const double*>(sol_->x);
-  for (int k = 0; k < n_; ++k) x[order_[at(k)]] = sol[k];
+  // L Lᵀ z = rhs in N's order, by the two triangular solves on CHOLMOD's
+  // simplicial factor (column j: rows i[p[j] .. p[j]+nz[j]), the diagonal
+  // first): cholmod_solve2 would allocate its workspace on every call.
+  const auto* lp = static_cast<const int*>(factor_->p);
+  const auto* li = static_cast<const int*>(factor_->i);
+  const auto* lnz = static_cast<const int*>(factor_->nz);
+  const auto* lx = static_cast<const double*>(factor_->x);
+  auto* z = static_cast<double*>(rhs_->x);
+  for (int k = 0; k < n_; ++k) z[k] = x_[order_[at(k)]];
+  for (int j = 0; j < n_; ++j) {
+    const int begin = lp[j], end = lp[j] + lnz[j];
+    const double zj = z[j] /= lx[begin];
+    for (int q = begin + 1; q < end; ++q) z[li[q]] -= lx[q] * zj;
+  }
+  for (int j = n_ - 1; j >= 0; --j) {
+    const int begin = lp[j], end = lp[j] + lnz[j];
+    double zj = z[j];
+    for (int q = begin + 1; q < end; ++q) zj -= lx[q] * z[li[q]];
+    z[j] = zj / lx[begin];
+  }
+  for (int k = 0; k < n_; ++k) x[order_[at(k)]] = z[k];
   // y = W(Ax − by).
   ax_.noalias() = *A_ * x;
   y = w_.cwiseProduct(ax_ - by);

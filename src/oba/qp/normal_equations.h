@@ -46,7 +46,7 @@ class NormalEquations {
 
   /// Factors N for the diagonals of K (see kkt_system.h). Returns false when
   /// N is not numerically positive definite.
-  bool factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta);
+  bool factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const Eigen::VectorXd> e, double rho, double delta);
 
   /// Solves the regularised K [x; y] = [bx; by]: N x = bx + AᵀW by, y = W(Ax − by).
   void solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const Eigen::Ref<const Eigen::VectorXd>& by,
@@ -62,7 +62,7 @@ class NormalEquations {
   cholmod_common_struct* common_;
   cholmod_sparse_struct* matrix_ = nullptr;  // upper triangle of N, CHOLMOD's storage
   cholmod_factor_struct* factor_ = nullptr;
-  cholmod_dense_struct *rhs_ = nullptr, *sol_ = nullptr, *work_y_ = nullptr, *work_e_ = nullptr;
+  cholmod_dense_struct* rhs_ = nullptr;  // the solves' vector, in N's order
   SparseMatrix at_;                  // Aᵀ: column r is row r of A
   std::vector<int> order_;           // N is stored as N(order_, order_) (AMD)
   // N's values = P's entries + diagonal + Σ w_r · a_rc a_rj, each scattered to its place.

@@ -1,11 +1,12 @@
 #include "oba/qp/polish.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
+#include "oba/qp/kkt_system.h"
 
 namespace oba::qp {
 namespace {
@@ -24,6 +25,9 @@ constexpr Effort kAfterSolve{1e-10, 1, 4};
 // vertices on a flat part, on plane variables of zero curvature) cancel to
 // an exact zero pivot at δ = 1e-10, and the guess may miss a few rows.
 constexpr Effort kFromGuess{1e-7, 6, 8};
+// The weight E of an inactive constraint's row: large enough that the row
+// takes no part (the interior-point method's own cap on E, for the same reason).
+constexpr double kInactive = 1e20;
 
 // An active constraint: a row of A (index < m) or a variable bound (m + j),
 // held at `value`.
@@ -34,87 +38,138 @@ struct Active {
   bool equality;
 };
 
-// Solves the equality-constrained QP of `active`: the point and, per
-// active constraint, its dual (sign convention of solver.h). Returns false
-// if the factorisation fails or the point is not finite.
-bool solve_on_active_set(const Problem& p, const SparseMatrix& at, const std::vector<Active>& active,
-                         const Effort& effort, Eigen::VectorXd& x, Eigen::VectorXd& duals) {
-  const double regularisation = effort.regularisation;
-  const int n = p.num_variables(), m = p.num_constraints();
-  const int k = static_cast<int>(active.size());
+// The polish's storage, kept by each thread from one polish to the next: the
+// active set, the matrix C of the problem's constraints and the KKT systems
+// of the last few patterns of C, each with its symbolic analysis (AMD order,
+// elimination tree). Every constraint has its row in C whether or not it is
+// active, so that the analysis depends on the problem's pattern alone: it
+// serves every round of a polish, the polish of a guess and of the solve
+// that follows it, and the next QPs of the same pattern (on the Stack, 554
+// analyses in 140 frames where one per active set made 2,068). All storage
+// is grown, never shrunk.
+class Polisher {
+ public:
+  bool polish(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x0, Eigen::Ref<const Eigen::VectorXd> y0,
+              Eigen::Ref<const Eigen::VectorXd> z0, const Residuals& before, double tolerance, const Effort& effort,
+              Result& result);
 
-  // K = [P + δI, Cᵀ; C, −δI], upper triangle, in column order.
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<size_t>(p.P.nonZeros() + n + k + p.A.nonZeros()));
-  for (int c = 0; c < n; ++c) {
-    for (SparseMatrix::InnerIterator it(p.P, c); it; ++it) entries.emplace_back(it.row(), c, it.value());
-    entries.emplace_back(c, c, regularisation);
-  }
-  for (int r = 0; r < k; ++r) {
-    const int col = n + r;
-    const Active& a = active[static_cast<size_t>(r)];
-    if (a.index < m) {
-      for (SparseMatrix::InnerIterator it(at, a.index); it; ++it) entries.emplace_back(it.row(), col, it.value());
-    } else {
-      entries.emplace_back(a.index - m, col, 1.0);
-    }
-    entries.emplace_back(col, col, -regularisation);
-  }
-  SparseMatrix kkt(n + k, n + k);
-  kkt.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper> ldlt(kkt);
-  if (ldlt.info() != Eigen::Success) return false;
+ private:
+  void classify(int index, double value, double lo, double hi, double dual);
+  void add_violated(int index, double value, double lo, double hi, double tolerance);
+  void build_constraints(const Problem& p);
+  int row_of(const Active& a, int m) const;
+  bool solve_on_active_set(const Problem& p, KktSystem& kkt, const Effort& effort);
 
-  Eigen::VectorXd rhs(n + k);
-  rhs.head(n) = -p.q;
-  for (int r = 0; r < k; ++r) rhs[n + r] = active[static_cast<size_t>(r)].value;
-  // The unregularised system, for the refinement residual.
-  auto apply = [&](const Eigen::VectorXd& v) {
-    Eigen::VectorXd out = Eigen::VectorXd::Zero(n + k);
-    out.head(n) = p.P.selfadjointView<Eigen::Upper>() * v.head(n);
-    for (int r = 0; r < k; ++r) {
-      const Active& a = active[static_cast<size_t>(r)];
-      double row = 0.0;
-      if (a.index < m) {
-        for (SparseMatrix::InnerIterator it(at, a.index); it; ++it) {
-          row += it.value() * v[it.row()];
-          out[it.row()] += it.value() * v[n + r];
-        }
-      } else {
-        row = v[a.index - m];
-        out[a.index - m] += v[n + r];
-      }
-      out[n + r] = row;
-    }
-    return out;
-  };
-  Eigen::VectorXd sol = ldlt.solve(rhs);
-  for (int step = 0; step < effort.refinement_steps; ++step) sol += ldlt.solve(rhs - apply(sol));
-  if (!sol.allFinite()) return false;
-  x = sol.head(n);
-  // The multipliers w of Px + q + Cᵀw = 0 are minus the duals of Px + q − Aᵀy − z = 0.
-  duals = -sol.tail(k);
-  return true;
+  std::vector<Active> active_, kept_;
+  std::vector<char> in_set_;
+  // C: A's rows, then a row per variable with a finite bound (bound_row_[j],
+  // −1 for none); K = [P + δI, Cᵀ; C, −(E + δI)].
+  SparseMatrix c_;
+  std::vector<int> bound_row_;
+  // The KKT systems of the last few active sets' patterns, each with its
+  // analysis: the stages of a frame (and the rounds of a polish) take turns,
+  // and a stage's active set often comes back (a pile at rest).
+  KktSystem& system_for(const SparseMatrix& P);
+  static constexpr int kKeptAnalyses = 4;
+  std::array<KktSystem, kKeptAnalyses> systems_;
+  std::array<long, kKeptAnalyses> last_use_{};
+  long uses_ = 0;
+  Eigen::VectorXd ax_, zero_n_, e_, rhs_x_, rhs_y_, x_, w_, y_, z_;
+  ResidualScratch scratch_;
+};
+
+void Polisher::classify(int index, double value, double lo, double hi, double dual) {
+  if (lo == hi) {
+    active_.push_back({index, hi, true, true});
+  } else if (std::isfinite(lo) && dual > value - lo) {
+    active_.push_back({index, lo, true, false});
+  } else if (std::isfinite(hi) && -dual > hi - value) {
+    active_.push_back({index, hi, false, false});
+  }
 }
 
-bool polish_with(const Problem& p, Result& result, double tolerance, const Effort& effort) {
-  if (result.status != Status::Optimal || result.x.size() != p.num_variables()) return false;
+void Polisher::add_violated(int index, double value, double lo, double hi, double tolerance) {
+  if (in_set_[static_cast<size_t>(index)] != 0) return;
+  const double slack = tolerance * std::max(1.0, std::abs(value));
+  if (value < lo - slack) {
+    active_.push_back({index, lo, true, false});
+    in_set_[static_cast<size_t>(index)] = 1;
+  } else if (value > hi + slack) {
+    active_.push_back({index, hi, false, false});
+    in_set_[static_cast<size_t>(index)] = 1;
+  }
+}
+
+void Polisher::build_constraints(const Problem& p) {
   const int n = p.num_variables(), m = p.num_constraints();
-  const Eigen::VectorXd ax = p.A * result.x;
+  bound_row_.resize(static_cast<size_t>(n));
+  int rows = m;
+  for (int j = 0; j < n; ++j)
+    bound_row_[static_cast<size_t>(j)] = std::isfinite(p.xl[j]) || std::isfinite(p.xu[j]) ? rows++ : -1;
+  c_.resize(rows, n);  // keeps its storage while the size holds
+  c_.resizeNonZeros(p.A.nonZeros() + (rows - m));
+  int* outer = c_.outerIndexPtr();
+  int* inner = c_.innerIndexPtr();
+  double* value = c_.valuePtr();
+  int pos = 0;
+  for (int j = 0; j < n; ++j) {
+    outer[j] = pos;
+    for (SparseMatrix::InnerIterator it(p.A, j); it; ++it) {
+      inner[pos] = static_cast<int>(it.row());
+      value[pos++] = it.value();
+    }
+    if (bound_row_[static_cast<size_t>(j)] >= 0) {
+      inner[pos] = bound_row_[static_cast<size_t>(j)];
+      value[pos++] = 1.0;
+    }
+  }
+  outer[n] = pos;
+  c_.resizeNonZeros(pos);
+}
+
+int Polisher::row_of(const Active& a, int m) const {
+  return a.index < m ? a.index : bound_row_[static_cast<size_t>(a.index - m)];
+}
+
+// Solves the equality-constrained QP of active_: the point x_ and, in w_ on
+// each active constraint's row of C, its dual with the opposite sign (the
+// multipliers w of Px + q + Cᵀw = 0 are minus the duals of
+// Px + q − Aᵀy − z = 0). Every constraint keeps its row of C, so that the
+// pattern and its analysis stay those of the problem whatever the active
+// set: an inactive row gets the weight E = kInactive (its multiplier is
+// (Cx)_r / E, a few 1e-20), an active one E = 0.
+// Returns false if the factorisation fails or the point is not finite.
+bool Polisher::solve_on_active_set(const Problem& p, KktSystem& kkt, const Effort& effort) {
+  const int n = p.num_variables(), m = p.num_constraints();
+  const int rows = static_cast<int>(c_.rows());
+  auto e = grown_head(e_, rows);
+  auto rhs_y = grown_head(rhs_y_, rows);
+  e.setConstant(kInactive);
+  rhs_y.setZero();
+  for (const Active& a : active_) {
+    const int r = row_of(a, m);
+    e[r] = 0.0;
+    rhs_y[r] = a.value;
+  }
+  grown_head(zero_n_, n).setZero();
+  if (!kkt.factorize(zero_n_.head(n), e, effort.regularisation, effort.regularisation)) return false;
+  auto rhs_x = grown_head(rhs_x_, n);
+  rhs_x = -p.q;
+  kkt.solve(rhs_x, rhs_y, grown_head(x_, n), grown_head(w_, rows), effort.refinement_steps);
+  return x_.head(n).allFinite() && w_.head(rows).allFinite();
+}
+
+bool Polisher::polish(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x0, Eigen::Ref<const Eigen::VectorXd> y0,
+                      Eigen::Ref<const Eigen::VectorXd> z0, const Residuals& before, double tolerance,
+                      const Effort& effort, Result& result) {
+  const int n = p.num_variables(), m = p.num_constraints();
+  auto ax = grown_head(ax_, m);
+  ax.noalias() = p.A * x0;
 
   // Active set: equalities always; an inequality where its dual outweighs its slack.
-  std::vector<Active> active;
-  auto classify = [&](int index, double value, double lo, double hi, double dual) {
-    if (lo == hi) {
-      active.push_back({index, hi, true, true});
-    } else if (std::isfinite(lo) && dual > value - lo) {
-      active.push_back({index, lo, true, false});
-    } else if (std::isfinite(hi) && -dual > hi - value) {
-      active.push_back({index, hi, false, false});
-    }
-  };
-  for (int i = 0; i < m; ++i) classify(i, ax[i], p.l[i], p.u[i], result.y[i]);
-  for (int j = 0; j < n; ++j) classify(m + j, result.x[j], p.xl[j], p.xu[j], result.z[j]);
+  active_.clear();
+  for (int i = 0; i < m; ++i) classify(i, ax[i], p.l[i], p.u[i], y0[i]);
+  for (int j = 0; j < n; ++j) classify(m + j, x0[j], p.xl[j], p.xu[j], z0[j]);
 
   // The guess can be a little wrong, in two ways, and each round mends
   // both as an active-set method would. Rows that touch in the same plane
@@ -123,26 +178,25 @@ bool polish_with(const Problem& p, Result& result, double tolerance, const Effor
   // pull on some of them: rows with a dual of the wrong sign are dropped. A
   // row left out that the point then violates is added. Whatever the rounds
   // end with must pass the final checks below.
-  const SparseMatrix at = p.A.transpose();  // column i of at is row i of A
-  Eigen::VectorXd x, duals;
-  std::vector<char> in_set(static_cast<size_t>(n + m), 0);
-  for (const Active& a : active) in_set[static_cast<size_t>(a.index)] = 1;
+  in_set_.assign(static_cast<size_t>(n + m), 0);
+  for (const Active& a : active_) in_set_[static_cast<size_t>(a.index)] = 1;
+  build_constraints(p);
+  KktSystem& kkt = system_for(p.P);
+  kkt.setup(p.P, c_);
   bool settled = false;
   for (int round = 0; round < effort.rounds && !settled; ++round) {
-    if (!solve_on_active_set(p, at, active, effort, x, duals)) return false;
-    std::vector<Active> kept;
-    kept.reserve(active.size());
-    for (size_t r = 0; r < active.size(); ++r) {
-      const Active& a = active[r];
-      const double dual = duals[static_cast<Eigen::Index>(r)];
+    if (!solve_on_active_set(p, kkt, effort)) return false;
+    kept_.clear();
+    for (const Active& a : active_) {
+      const double dual = -w_[row_of(a, m)];
       if (a.equality || (a.lower ? dual >= -tolerance : dual <= tolerance)) {
-        kept.push_back(a);
+        kept_.push_back(a);
       } else {
-        in_set[static_cast<size_t>(a.index)] = 0;
+        in_set_[static_cast<size_t>(a.index)] = 0;
       }
     }
-    if (kept.size() != active.size()) {
-      active = std::move(kept);
+    if (kept_.size() != active_.size()) {
+      active_.swap(kept_);
       continue;
     }
     // The last round leaves violated rows to the residual check below.
@@ -150,32 +204,21 @@ bool polish_with(const Problem& p, Result& result, double tolerance, const Effor
       settled = true;
       break;
     }
-    const Eigen::VectorXd ax_now = p.A * x;
-    const int before = static_cast<int>(active.size());
-    auto add_violated = [&](int index, double value, double lo, double hi) {
-      if (in_set[static_cast<size_t>(index)] != 0) return;
-      const double slack = tolerance * std::max(1.0, std::abs(value));
-      if (value < lo - slack) {
-        active.push_back({index, lo, true, false});
-        in_set[static_cast<size_t>(index)] = 1;
-      } else if (value > hi + slack) {
-        active.push_back({index, hi, false, false});
-        in_set[static_cast<size_t>(index)] = 1;
-      }
-    };
-    for (int i = 0; i < m; ++i) add_violated(i, ax_now[i], p.l[i], p.u[i]);
-    for (int j = 0; j < n; ++j) add_violated(m + j, x[j], p.xl[j], p.xu[j]);
-    settled = static_cast<int>(active.size()) == before;
+    ax.noalias() = p.A * x_.head(n);
+    const size_t before_count = active_.size();
+    for (int i = 0; i < m; ++i) add_violated(i, ax[i], p.l[i], p.u[i], tolerance);
+    for (int j = 0; j < n; ++j) add_violated(m + j, x_[j], p.xl[j], p.xu[j], tolerance);
+    settled = active_.size() == before_count;
   }
   if (!settled) return false;
 
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(m), z = Eigen::VectorXd::Zero(n);
-  for (size_t r = 0; r < active.size(); ++r) {
-    const Active& a = active[r];
-    (a.index < m ? y[a.index] : z[a.index - m]) = duals[static_cast<Eigen::Index>(r)];
-  }
-  const Residuals polished = compute_residuals(p, x, y, z);
-  const Residuals& before = result.residuals;
+  auto y = grown_head(y_, m);
+  auto z = grown_head(z_, n);
+  y.setZero();
+  z.setZero();
+  for (const Active& a : active_) (a.index < m ? y[a.index] : z[a.index - m]) = -w_[row_of(a, m)];
+  const auto x = x_.head(n);
+  const Residuals polished = compute_residuals(p, x, y, z, scratch_);
   if (polished.primal_relative > std::max(tolerance, before.primal_relative) ||
       polished.dual_relative > std::max(tolerance, before.dual_relative)) {
     return false;
@@ -184,14 +227,36 @@ bool polish_with(const Problem& p, Result& result, double tolerance, const Effor
   result.y = y;
   result.z = z;
   result.residuals = polished;
-  result.objective = p.objective(x);
+  result.objective = polished.primal_objective;  // ½xᵀPx + qᵀx + r, as Problem::objective
   return true;
+}
+
+KktSystem& Polisher::system_for(const SparseMatrix& P) {
+  // c_ holds this problem's constraints already.
+  int chosen = 0;
+  for (int s = 0; s < kKeptAnalyses; ++s) {
+    if (systems_[static_cast<size_t>(s)].analysed_for(P, c_)) {
+      chosen = s;
+      break;
+    }
+    if (last_use_[static_cast<size_t>(s)] < last_use_[static_cast<size_t>(chosen)]) chosen = s;
+  }
+  last_use_[static_cast<size_t>(chosen)] = ++uses_;
+  return systems_[static_cast<size_t>(chosen)];
+}
+
+// One polisher per thread: the stages' workers each keep theirs warm.
+Polisher& thread_polisher() {
+  thread_local Polisher polisher;
+  return polisher;
 }
 
 }  // namespace
 
 bool polish(const Problem& problem, Result& result, double tolerance) {
-  return polish_with(problem, result, tolerance, kAfterSolve);
+  if (result.status != Status::Optimal || result.x.size() != problem.num_variables()) return false;
+  return thread_polisher().polish(problem, result.x, result.y, result.z, result.residuals, tolerance, kAfterSolve,
+                                  result);
 }
 
 bool polish_guess(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
@@ -201,16 +266,11 @@ bool polish_guess(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x, E
     return false;
   }
   const auto start = std::chrono::steady_clock::now();
-  Result guess;
-  guess.status = Status::Optimal;
-  guess.x = x;
-  guess.y = y;
-  guess.z = z;
   // Zero residuals "before": the polished point must meet `tolerance` itself.
-  if (!polish_with(problem, guess, tolerance, kFromGuess)) return false;
-  guess.iterations = 0;
-  guess.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result = std::move(guess);
+  if (!thread_polisher().polish(problem, x, y, z, Residuals{}, tolerance, kFromGuess, result)) return false;
+  result.status = Status::Optimal;
+  result.iterations = 0;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return true;
 }
 

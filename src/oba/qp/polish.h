@@ -6,11 +6,13 @@
 // by about gap / multiplier, and an inactive one may hold a variable a hair
 // away from where the objective wants it. The simulation's stages need the
 // point itself (a body at rest must stay exactly at rest), so, as OSQP does,
-// the rows whose dual exceeds their slack are taken as active, the reduced
-// KKT system [P + δI, Cᵀ; C, −δI] is factored (sparse LDLᵀ, δ = 1e-10) and
-// refined against the unregularised system, and the polished point replaces
-// the solution only if it satisfies every constraint and every dual sign to
-// the given tolerance with residuals no worse than before.
+// the rows whose dual exceeds their slack are taken as active, the KKT
+// system [P + δI, Cᵀ; C, −(E + δI)] is factored (qp/kkt_system.h, δ = 1e-10;
+// C holds every constraint, E = 0 on the active ones and 1e20 on the others,
+// so that the pattern, and the symbolic analysis kept for it, is the
+// problem's) and refined against the unregularised system, and the polished
+// point replaces the solution only if it satisfies every constraint and
+// every dual sign to the given tolerance with residuals no worse than before.
 #pragma once
 
 #include "oba/qp/problem.h"
@@ -20,6 +22,7 @@ namespace oba::qp {
 
 // Polishes an Optimal `result` of `problem` in place; returns whether the
 // polished point was accepted. Results of any other status are left alone.
+// Each thread keeps its polish's storage and analyses from call to call.
 bool polish(const Problem& problem, Result& result, double tolerance = 1e-9);
 
 // Polishes from a guess (x, y, z) instead of a solve, for a QP solved again

@@ -55,14 +55,15 @@ Eigen::VectorBlock<Eigen::VectorXd> grown_head(Eigen::VectorXd& buffer, Eigen::I
   return buffer.head(n);
 }
 
-Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                            const Eigen::VectorXd& z) {
+Residuals compute_residuals(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x,
+                            Eigen::Ref<const Eigen::VectorXd> y, Eigen::Ref<const Eigen::VectorXd> z) {
   ResidualScratch scratch;
   return compute_residuals(p, x, y, z, scratch);
 }
 
-Residuals compute_residuals(const Problem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                            const Eigen::VectorXd& z, ResidualScratch& scratch) {
+Residuals compute_residuals(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x,
+                            Eigen::Ref<const Eigen::VectorXd> y, Eigen::Ref<const Eigen::VectorXd> z,
+                            ResidualScratch& scratch) {
   auto px = grown_head(scratch.px, x.size());
   auto ax = grown_head(scratch.ax, p.A.rows());
   auto aty = grown_head(scratch.aty, p.A.cols());

@@ -66,8 +66,8 @@ struct Residuals {
 /// Sign convention of the duals, shared by all backends: stationarity reads
 /// Px + q − Aᵀy − z = 0, with y_i ≥ 0 when row i is at its lower bound and
 /// y_i ≤ 0 at its upper bound; likewise z for the variable bounds.
-Residuals compute_residuals(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                            const Eigen::VectorXd& z);
+Residuals compute_residuals(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x,
+                            Eigen::Ref<const Eigen::VectorXd> y, Eigen::Ref<const Eigen::VectorXd> z);
 
 /// The first `n` entries of `buffer`, which grows (and only grows) to hold
 /// them: scratch vectors of QPs of changing sizes that stop allocating once
@@ -82,8 +82,9 @@ struct ResidualScratch {
 };
 
 /// The same residuals, the products in `scratch`.
-Residuals compute_residuals(const Problem& problem, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                            const Eigen::VectorXd& z, ResidualScratch& scratch);
+Residuals compute_residuals(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x,
+                            Eigen::Ref<const Eigen::VectorXd> y, Eigen::Ref<const Eigen::VectorXd> z,
+                            ResidualScratch& scratch);
 
 struct Result {
   Status status = Status::NumericalFailure;
