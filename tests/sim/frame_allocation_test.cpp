@@ -1,14 +1,16 @@
 // A warmed-up frame of a crowded scene (the paper's Cubejam) allocates
-// nothing outside the QP layer: the position update's close pairs, critical
-// vertices, iterates and contacts, the stages' bookkeeping and the frame
-// loop's own arrays all reuse storage from frame to frame (issue #17).
+// nothing outside the QP layer's set-up of each QP: the position update's
+// close pairs, critical vertices, iterates and contacts, the stages'
+// bookkeeping, the frame loop's own arrays and the QP iterations all reuse
+// storage from frame to frame (issue #17).
 //
 // What may still allocate, and is counted and printed but not asserted: the
-// QP layer (src/oba/qp: the problems' Eigen vectors and sparse matrices,
-// sized per QP, the interior-point iteration, the polish and their sparse
-// LDLᵀ factorisations), whose storage issue #18's structured solve replaces,
-// and the islands' narrow-phase scratch (in_island_scratch): open work of
-// issue #17.
+// QP layer's set-up of each QP (in_qp_setup, by name: each QP of a new
+// sparsity pattern is analysed again, Eigen's AMD and analyzePattern
+// allocating inside, and the interior-point method's Eigen vectors and the
+// standard form are resized to each QP's size, which Eigen does by a new
+// allocation; about 3,400 allocations in the 3 frames, docs/qp.md), and the
+// islands' narrow-phase scratch (in_island_scratch): open work of issue #17.
 //
 // The frame measured is a repeated one: after warm-up frames the state is
 // saved, a few frames run, the state is restored and the same frames run
@@ -35,6 +37,7 @@
 #include <iterator>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "oba/scene/scene_loader.h"
@@ -170,8 +173,32 @@ std::string innermost_oba_function(const FunctionTable& table, const Recorded& r
   return "";
 }
 
-bool in_qp_layer(const std::string& mangled) {
-  return mangled.starts_with("_ZN3oba2qp") || mangled.starts_with("_ZNK3oba2qp");
+// The QP layer's set-up of each QP, named: what sizes storage for one QP
+// (the standard form, the iterate, the Result) or analyses a new sparsity
+// pattern (AMD and the elimination tree inside setup(), the factor's
+// diagonal at the first factorisation after it). The iterations themselves
+// (the solves and their refinement, the residuals, the polish's rounds)
+// must not allocate.
+bool in_qp_setup(const std::string& demangled_name) {
+  static constexpr std::string_view kSetup[] = {
+      "oba::qp::ProblemBuilder::",
+      "oba::qp::build_standard_form(",
+      "oba::qp::(anonymous namespace)::norms(",
+      "oba::qp::InteriorPointSolver::solve(",
+      "oba::qp::InteriorPointSolver::set_warm_start(",
+      "oba::qp::InteriorPointSolver::start_iterate(",
+      "oba::qp::InteriorPointSolver::initialise(",
+      "oba::qp::InteriorPointSolver::primal_infeasibility_certificate(",
+      "oba::qp::KktSystem::setup",  // and setup_quasi_definite
+      "oba::qp::KktSystem::factorize(",
+      "oba::qp::NormalEquations::setup(",
+      "oba::qp::NormalEquations::analyse(",
+      "oba::qp::NormalEquations::factorize(",
+      "oba::qp::Problem::objective(",
+      "oba::qp::(anonymous namespace)::Polisher::polish(",
+  };
+  return std::any_of(std::begin(kSetup), std::end(kSetup),
+                     [&](std::string_view s) { return demangled_name.starts_with(s); });
 }
 
 // Each island's worker has its own narrow-phase scratch, and the islands'
@@ -196,7 +223,7 @@ struct BodyState {
   Quat q;
 };
 
-TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpLayer) {
+TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpSetUp) {
   Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/cubejam.json");
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   World world = std::move(loaded).value();
@@ -255,16 +282,17 @@ TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpLayer) {
   std::map<std::string, long> outside, qp;
   for (long k = 0; k < std::min(total, kMaxRecorded); ++k) {
     const std::string f = innermost_oba_function(table, recorded[static_cast<size_t>(k)]);
-    (in_qp_layer(f) || in_island_scratch(f) ? qp : outside)[f.empty() ? "(no oba function)" : demangled(f)] += 1;
+    const std::string name = f.empty() ? "(no oba function)" : demangled(f);
+    (in_qp_setup(name) || in_island_scratch(f) ? qp : outside)[name] += 1;
   }
   long qp_total = 0;
   for (const auto& [f, n] : qp) qp_total += n;
-  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP layer and the islands' scratch\n", kMeasured,
+  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP set-up and the islands' scratch\n", kMeasured,
               kWarmUp, total, qp_total);
   for (const auto& [f, n] : qp) std::printf("  %6ld  %s\n", n, f.c_str());
   std::string report;
   for (const auto& [f, n] : outside) report += "  " + std::to_string(n) + "  " + f + "\n";
-  EXPECT_TRUE(outside.empty()) << "allocations outside the QP layer in a warmed-up frame:\n" << report;
+  EXPECT_TRUE(outside.empty()) << "allocations outside the QP set-up in a warmed-up frame:\n" << report;
   ASSERT_LT(total, kMaxRecorded);
 }
 

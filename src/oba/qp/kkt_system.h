@@ -55,7 +55,9 @@ class KktSystem {
   bool factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const Eigen::VectorXd> e, double rho, double delta);
 
   /// Solves K₀ [x; y] = [bx; by] with K₀ the unregularised matrix (ρ = δ = 0),
-  /// by the regularised factorisation plus iterative refinement. Returns the
+  /// by the regularised factorisation plus iterative refinement (until the
+  /// relative residual is 1e-15, stops falling, or is 1e-14 and no longer
+  /// halves: docs/qp.md). x and y have the sizes n and m. Returns the
   /// relative residual ‖K₀ sol − b‖∞ / max(1, ‖b‖∞) reached.
   double solve(Eigen::Ref<const Eigen::VectorXd> bx, Eigen::Ref<const Eigen::VectorXd> by, Eigen::Ref<Eigen::VectorXd> x,
                Eigen::Ref<Eigen::VectorXd> y, int max_refinement_steps = 10);
