@@ -66,9 +66,9 @@ class Polisher {
   // −1 for none); K = [P + δI, Cᵀ; C, −(E + δI)].
   SparseMatrix c_;
   std::vector<int> bound_row_;
-  // The KKT systems of the last few active sets' patterns, each with its
-  // analysis: the stages of a frame (and the rounds of a polish) take turns,
-  // and a stage's active set often comes back (a pile at rest).
+  // The KKT systems of the last few problems' patterns, each with its
+  // analysis: the stages of a frame take turns on a thread, and a stage's
+  // pattern often comes back (the same pairs and contacts next frame).
   KktSystem& system_for(const SparseMatrix& P);
   static constexpr int kKeptAnalyses = 4;
   std::array<KktSystem, kKeptAnalyses> systems_;
