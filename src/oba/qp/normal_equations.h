@@ -49,17 +49,19 @@ class NormalEquations {
 
   /// Factors N for the diagonals of K (see kkt_system.h). Returns false when
   /// N is not numerically positive definite.
-  bool factorize(const Eigen::VectorXd& dx, const Eigen::VectorXd& e, double rho, double delta);
+  bool factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const Eigen::VectorXd> e, double rho, double delta);
 
-  /// Solves the regularised K [x; y] = [bx; by]: N x = bx + AᵀW by, y = W(Ax − by).
   /// Whether the last analysis chose the supernodal factorisation.
   bool supernodal() const { return supernodal_; }
 
+  /// Solves the regularised K [x; y] = [bx; by]: N x = bx + AᵀW by, y = W(Ax − by).
   void solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const Eigen::Ref<const Eigen::VectorXd>& by,
              Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y);
 
  private:
   void analyse(const SparseMatrix& P);
+  // z ← N⁻¹ z on the simplicial factor (z in N's order).
+  void solve_simplicial(double* z) const;
   void release();
 
   const SparseMatrix* P_ = nullptr;
@@ -70,7 +72,7 @@ class NormalEquations {
   cholmod_factor_struct* factor_ = nullptr;  // the simplicial factor, or null
   bool supernodal_ = false;                   // factored by supernodal_factor_ instead
   SupernodalCholesky supernodal_factor_;
-  cholmod_dense_struct *rhs_ = nullptr, *sol_ = nullptr, *work_y_ = nullptr, *work_e_ = nullptr;
+  cholmod_dense_struct* rhs_ = nullptr;  // the solves' vector, in N's order
   SparseMatrix at_;                  // Aᵀ: column r is row r of A
   std::vector<int> order_;           // N is stored as N(order_, order_) (AMD)
   // N's values = P's entries + diagonal + Σ w_r · a_rc a_rj, each scattered to its place.
