@@ -196,6 +196,7 @@ bool in_qp_setup(const std::string& demangled_name) {
       "oba::qp::NormalEquations::factorize(",
       "oba::qp::Problem::objective(",
       "oba::qp::(anonymous namespace)::Polisher::polish(",
+      "oba::qp::(anonymous namespace)::Polisher::build_constraints(",
   };
   return std::any_of(std::begin(kSetup), std::end(kSetup),
                      [&](std::string_view s) { return demangled_name.starts_with(s); });

@@ -28,6 +28,9 @@ constexpr Effort kFromGuess{1e-7, 6, 8};
 // The weight E of an inactive constraint's row: large enough that the row
 // takes no part (the interior-point method's own cap on E, for the same reason).
 constexpr double kInactive = 1e20;
+// The polish factors only the active constraints' rows when they are fewer
+// than 1 / kActiveShare of all constraints.
+constexpr int kActiveShare = 4;
 
 // An active constraint: a row of A (index < m) or a variable bound (m + j),
 // held at `value`.
@@ -56,16 +59,16 @@ class Polisher {
  private:
   void classify(int index, double value, double lo, double hi, double dual);
   void add_violated(int index, double value, double lo, double hi, double tolerance);
-  void build_constraints(const Problem& p);
+  void build_constraints(const Problem& p, bool active_only);
   int row_of(const Active& a, int m) const;
   bool solve_on_active_set(const Problem& p, KktSystem& kkt, const Effort& effort);
 
   std::vector<Active> active_, kept_;
   std::vector<char> in_set_;
-  // C: A's rows, then a row per variable with a finite bound (bound_row_[j],
-  // −1 for none); K = [P + δI, Cᵀ; C, −(E + δI)].
+  // C: A's rows, then a row per variable with a finite bound, or only the
+  // active ones of those (row_of_[index], −1 for none); K = [P + δI, Cᵀ; C, −(E + δI)].
   SparseMatrix c_;
-  std::vector<int> bound_row_;
+  std::vector<int> row_of_;
   // The KKT systems of the last few problems' patterns, each with its
   // analysis: the stages of a frame take turns on a thread, and a stage's
   // pattern often comes back (the same pairs and contacts next frame).
@@ -100,14 +103,19 @@ void Polisher::add_violated(int index, double value, double lo, double hi, doubl
   }
 }
 
-void Polisher::build_constraints(const Problem& p) {
+void Polisher::build_constraints(const Problem& p, bool active_only) {
   const int n = p.num_variables(), m = p.num_constraints();
-  bound_row_.resize(static_cast<size_t>(n));
-  int rows = m;
-  for (int j = 0; j < n; ++j)
-    bound_row_[static_cast<size_t>(j)] = std::isfinite(p.xl[j]) || std::isfinite(p.xu[j]) ? rows++ : -1;
+  row_of_.resize(static_cast<size_t>(n + m));
+  int rows = 0;
+  for (int i = 0; i < m; ++i)
+    row_of_[static_cast<size_t>(i)] = !active_only || in_set_[static_cast<size_t>(i)] != 0 ? rows++ : -1;
+  for (int j = 0; j < n; ++j) {
+    const auto k = static_cast<size_t>(m + j);
+    const bool kept = active_only ? in_set_[k] != 0 : std::isfinite(p.xl[j]) || std::isfinite(p.xu[j]);
+    row_of_[k] = kept ? rows++ : -1;
+  }
   c_.resize(rows, n);  // keeps its storage while the size holds
-  c_.resizeNonZeros(p.A.nonZeros() + (rows - m));
+  c_.resizeNonZeros(p.A.nonZeros() + n);
   int* outer = c_.outerIndexPtr();
   int* inner = c_.innerIndexPtr();
   double* value = c_.valuePtr();
@@ -115,11 +123,14 @@ void Polisher::build_constraints(const Problem& p) {
   for (int j = 0; j < n; ++j) {
     outer[j] = pos;
     for (SparseMatrix::InnerIterator it(p.A, j); it; ++it) {
-      inner[pos] = static_cast<int>(it.row());
+      const int r = row_of_[static_cast<size_t>(it.row())];
+      if (r < 0) continue;
+      inner[pos] = r;
       value[pos++] = it.value();
     }
-    if (bound_row_[static_cast<size_t>(j)] >= 0) {
-      inner[pos] = bound_row_[static_cast<size_t>(j)];
+    const int bound = row_of_[static_cast<size_t>(m + j)];
+    if (bound >= 0) {
+      inner[pos] = bound;
       value[pos++] = 1.0;
     }
   }
@@ -127,9 +138,7 @@ void Polisher::build_constraints(const Problem& p) {
   c_.resizeNonZeros(pos);
 }
 
-int Polisher::row_of(const Active& a, int m) const {
-  return a.index < m ? a.index : bound_row_[static_cast<size_t>(a.index - m)];
-}
+int Polisher::row_of(const Active& a, int) const { return row_of_[static_cast<size_t>(a.index)]; }
 
 // Solves the equality-constrained QP of active_: the point x_ and, in w_ on
 // each active constraint's row of C, its dual with the opposite sign (the
@@ -180,11 +189,15 @@ bool Polisher::polish(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x0, Ei
   // end with must pass the final checks below.
   in_set_.assign(static_cast<size_t>(n + m), 0);
   for (const Active& a : active_) in_set_[static_cast<size_t>(a.index)] = 1;
-  build_constraints(p);
-  KktSystem& kkt = system_for(p.P);
-  kkt.setup(p.P, c_);
+  // The whole pattern, unless the active set is a small part of it (a
+  // position QP: a few hundred active rows of thousands), where factoring
+  // every row would cost more than analysing the active ones each round.
+  const bool active_only = static_cast<int>(active_.size()) * kActiveShare < m + n;
   bool settled = false;
   for (int round = 0; round < effort.rounds && !settled; ++round) {
+    if (round == 0 || active_only) build_constraints(p, active_only);
+    KktSystem& kkt = system_for(p.P);
+    if (round == 0 || active_only) kkt.setup(p.P, c_);
     if (!solve_on_active_set(p, kkt, effort)) return false;
     kept_.clear();
     for (const Active& a : active_) {
