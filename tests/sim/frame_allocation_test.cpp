@@ -12,7 +12,7 @@
 // allocation; about 3,400 allocations in the 3 frames, docs/qp.md), and the
 // islands' narrow-phase scratch (in_island_scratch): open work of issue #17.
 //
-// The frame measured is a repeated one: after warm-up frames the state is
+// The frames run on one thread (see the test). The frame measured is a repeated one: after warm-up frames the state is
 // saved, a few frames run, the state is restored and the same frames run
 // again with every allocation recorded. They give the same state hashes, so
 // every container meets the sizes it already had, and a growing container
@@ -168,6 +168,9 @@ class FunctionTable {
 std::string innermost_oba_function(const FunctionTable& table, const Recorded& r) {
   for (int i = 1; i < r.depth; ++i) {  // frame 0 is record_allocation's caller
     const std::string s = table.name_at(static_cast<const char*>(r.frames[static_cast<size_t>(i)]) - 1);
+    // qp::grown_head only grows the buffer its caller asks for: the
+    // allocation is the caller's.
+    if (s.find("grown_head") != std::string::npos) continue;
     if (s.starts_with("_ZN3oba") || s.starts_with("_ZNK3oba")) return s;
   }
   return "";
@@ -228,6 +231,10 @@ TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpSetUp) {
   Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/cubejam.json");
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   World world = std::move(loaded).value();
+  // On one thread: the polish keeps its storage per thread (qp/polish.cpp),
+  // grown to the largest QP that thread has met, and which thread meets
+  // which island changes from run to run with several.
+  world.settings.solver.threads = 1;
   Simulation sim(world);
   constexpr int kWarmUp = 20, kMeasured = 3;
   for (int f = 0; f < kWarmUp; ++f) sim.step();
