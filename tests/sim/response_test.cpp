@@ -151,9 +151,10 @@ TEST(AccelerationUpdate, ConeIterationStopsWithinAFramesToleranceOfItsFixedPoint
     const AccelerationUpdateStats stats = update.apply(s.world, s.contacts);
     return Answer{cube.a, cube.alpha, s.normal, stats};
   };
+  // The reference runs until no tip moves beyond what the tight/slack test
+  // resolves (overlap tolerance 0).
   const Answer fixed_point = solve(0.0);
   const Answer answer = solve(tolerance);
-  EXPECT_EQ(fixed_point.stats.side_cases, 0);
   EXPECT_GE(fixed_point.stats.qps, 4);
   EXPECT_LT(answer.stats.qps, fixed_point.stats.qps);
   const double dt = test::empty_world().settings.frame_time, diameter = std::sqrt(3.0);

@@ -42,35 +42,6 @@ Vec3 acceleration_cone_side(const collision::Contact& c, double mu, int h) {
   return c.n / mu + cone_side_direction(c, h);
 }
 
-// Two solves in a row whose (24) moves have a cosine at least this are taken
-// as one linear contraction along a fixed direction.
-constexpr double kParallelMoves = 0.9;
-// Nor further than 20 moves' worth (ρ ≤ 0.95): a ratio near 1 is a series
-// that has not set in.
-constexpr double kLargestRatio = 0.95;
-
-// The factor on this solve's tip moves that lands where their geometric
-// series ends: 1/(1 − ρ), when the same contacts are side cases as in the
-// last solve and the moves, as one vector, are parallel to the last ones,
-// with ρ the ratio of the two. With the active set held, (24) is an affine
-// map of the tips; when one direction dominates (a body sliding on all its
-// contacts alike: the moves keep their direction and shrink by ρ ≈ 0.3 per
-// solve in the Stack) this lands on its fixed point. Otherwise 1: the plain
-// step of (24).
-double extrapolation(std::span<const Vec3> moves, std::span<const Vec3> last_moves, std::span<const char> side,
-                     std::span<const char> last_side) {
-  if (!std::equal(side.begin(), side.end(), last_side.begin(), last_side.end())) return 1.0;
-  double mm = 0.0, ml = 0.0, ll = 0.0;
-  for (size_t i = 0; i < moves.size(); ++i) {
-    mm += moves[i].squaredNorm();
-    ml += moves[i].dot(last_moves[i]);
-    ll += last_moves[i].squaredNorm();
-  }
-  if (!(ml > kParallelMoves * std::sqrt(mm * ll))) return 1.0;
-  const double rho = ml / ll;
-  return rho <= kLargestRatio ? 1.0 / (1.0 - rho) : 1.0;
-}
-
 }  // namespace
 
 AccelerationUpdate::AccelerationUpdate(qp::Backend backend) : solver_(qp::make_solver(backend, stage_qp_settings())) {}
@@ -248,7 +219,6 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
     options.guess_y = &guess_y_;
     options.guess_z = &guess_z_;
   }
-  bool extrapolated = false;  // the last tip update was extrapolated
   for (int it = 0; it < iterations; ++it) {
     if (it > 0) {
       options.guess_x = options.guess_y = options.guess_z = nullptr;
@@ -273,8 +243,6 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
     // side, whose tip (24) moves under a(q).
     int side_cases = 0;
     bool moved = false;  // a tip moved by more than the stopping rule lets pass
-    std::swap(moves_, last_moves_);
-    std::swap(side_, last_side_);
     moves_.assign(contacts.size(), Vec3::Zero());
     side_.assign(contacts.size(), 0);
     for (size_t i = 0; i < contacts.size(); ++i) {
@@ -296,16 +264,9 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
     }
     stats.side_cases = side_cases;
     if (side_cases == 0 || !moved) break;
-    // Not after the first solve, which has no last moves (and its moves drop
-    // the tips' normal parts, â(q) starting at −v_rel/Δt, so the second
-    // solve's are seldom parallel to them). Nor right after an
-    // extrapolation, whose jump the next pair of moves would straddle.
-    double step = 1.0;
-    if (it > 0 && !extrapolated) step = extrapolation(moves_, last_moves_, side_, last_side_);
-    extrapolated = step != 1.0;
     for (size_t i = 0; i < contacts.size(); ++i) {
       if (!side_[i]) continue;
-      tips_[i] += step * moves_[i];
+      tips_[i] += moves_[i];
       for (int h = 0; h < 8; ++h)
         problem_.l[cone_row_[i] + h] = acceleration_cone_side(contacts[i], friction_[i], h).dot(tips_[i]);
     }

@@ -19,9 +19,7 @@
 // moved under a(q): â(q) ← a(q) − (n·a(q)) n (24), and the QP is solved
 // again, at most `acceleration_iterations` times (20 by default; the paper
 // used 3), until no side case is left or no tip moved by what one frame can
-// show (overlap tolerance × diameter / Δt²). Tip moves that keep their
-// direction from one solve to the next are extrapolated to the end of their
-// geometric series. The QP is built once per call: re-solves
+// show (overlap tolerance × diameter / Δt²). The QP is built once per call: re-solves
 // rewrite the moved cones' row bounds and start from the previous solution's
 // active set (qp::polish_guess), then its interior point. The first solve
 // of a frame starts from the last frame's solution, carried per contact
@@ -95,8 +93,8 @@ class AccelerationUpdate {
   std::vector<Vec3> tips_;         // â(q) per contact
   std::vector<double> friction_;   // μ per contact
   std::vector<double> visible_move_;  // per contact, the least tip move the iteration goes on for
-  std::vector<Vec3> moves_, last_moves_;  // (24)'s tip move per contact in this and the last solve, 0 off the side
-  std::vector<char> side_, last_side_;    // per contact, a side case in this and the last solve
+  std::vector<Vec3> moves_;  // (24)'s tip move per contact in this solve, 0 off the side
+  std::vector<char> side_;   // per contact, a side case in this solve
   std::vector<int> contact_var_;   // first variable of a(q) per contact
   std::vector<int> cone_row_;      // first of the 8 cone rows per contact, -1 if frictionless
   std::vector<ContactBlock> blocks_;  // a(q) and its rows (21), cone per contact
