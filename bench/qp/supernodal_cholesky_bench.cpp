@@ -11,7 +11,7 @@
 
 #include "synthetic_position_update.h"
 
-#include <cholmod.h>
+#include "oba/qp/cholmod_view.h"
 
 #include <benchmark/benchmark.h>
 
@@ -20,6 +20,7 @@
 
 namespace {
 
+using oba::qp::upper_triangle_view;
 using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 // The upper triangle of the pile's normal equations, AMD-permuted.
@@ -44,22 +45,6 @@ Sparse pile_normal_equations(int bodies) {
   return permuted;
 }
 
-cholmod_sparse view(Sparse& m) {
-  cholmod_sparse s{};
-  s.nrow = s.ncol = static_cast<std::size_t>(m.rows());
-  s.nzmax = static_cast<std::size_t>(m.nonZeros());
-  s.p = m.outerIndexPtr();
-  s.i = m.innerIndexPtr();
-  s.x = m.valuePtr();
-  s.stype = 1;
-  s.itype = CHOLMOD_INT;
-  s.xtype = CHOLMOD_REAL;
-  s.dtype = CHOLMOD_DOUBLE;
-  s.sorted = 1;
-  s.packed = 1;
-  return s;
-}
-
 struct Common {
   Common() {
     cholmod_start(&c);
@@ -76,7 +61,7 @@ struct Common {
 
 void BM_CholmodSimplicial(benchmark::State& state) {
   Sparse m = pile_normal_equations(static_cast<int>(state.range(0)));
-  cholmod_sparse a = view(m);
+  cholmod_sparse a = upper_triangle_view(m);
   Common common;
   cholmod_factor* factor = cholmod_analyze(&a, &common.c);
   const auto* counts = static_cast<const int*>(factor->ColCount);
@@ -96,7 +81,7 @@ void BM_CholmodSimplicial(benchmark::State& state) {
 
 void BM_Supernodal(benchmark::State& state) {
   Sparse m = pile_normal_equations(static_cast<int>(state.range(0)));
-  cholmod_sparse a = view(m);
+  cholmod_sparse a = upper_triangle_view(m);
   Common common;
   oba::qp::SupernodalCholesky factor;
   factor.analyse(&a, &common.c);

@@ -6,7 +6,7 @@
 // matrix that is not positive definite, and repeats itself bit for bit.
 #include "oba/qp/supernodal_cholesky.h"
 
-#include <cholmod.h>
+#include "oba/qp/cholmod_view.h"
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCholesky>
@@ -44,24 +44,6 @@ Sparse random_normal_equations(std::mt19937& rng, int bodies, int pairs, double 
   return upper.sparseView();
 }
 
-// CHOLMOD's view of an upper-triangular Eigen matrix (no copy).
-cholmod_sparse view(Sparse& m) {
-  m.makeCompressed();
-  cholmod_sparse s{};
-  s.nrow = s.ncol = static_cast<std::size_t>(m.rows());
-  s.nzmax = static_cast<std::size_t>(m.nonZeros());
-  s.p = m.outerIndexPtr();
-  s.i = m.innerIndexPtr();
-  s.x = m.valuePtr();
-  s.stype = 1;
-  s.itype = CHOLMOD_INT;
-  s.xtype = CHOLMOD_REAL;
-  s.dtype = CHOLMOD_DOUBLE;
-  s.sorted = 1;
-  s.packed = 1;
-  return s;
-}
-
 struct Common {
   Common() {
     cholmod_start(&c);
@@ -87,7 +69,7 @@ TEST(SupernodalCholesky, SolvesAsTheSimplicialReferenceOnRandomStageShapedMatric
   for (int trial = 0; trial < 60; ++trial) {
     const int bodies = 1 + trial % 17, pairs = trial % 3 == 0 ? 0 : bodies + trial % 23;
     Sparse m = random_normal_equations(rng, bodies, pairs);
-    cholmod_sparse a = view(m);
+    cholmod_sparse a = upper_triangle_view(m);
     SupernodalCholesky f;
     f.analyse(&a, &common.c);
     ASSERT_TRUE(f.factorize(&a)) << "trial " << trial;
@@ -104,7 +86,7 @@ TEST(SupernodalCholesky, RefactorsNewValuesOnTheKeptAnalysis) {
   std::mt19937 rng(11);
   Common common;
   Sparse m = random_normal_equations(rng, 12, 30);
-  cholmod_sparse a = view(m);
+  cholmod_sparse a = upper_triangle_view(m);
   SupernodalCholesky f;
   f.analyse(&a, &common.c);
   for (int round = 0; round < 5; ++round) {
@@ -124,7 +106,7 @@ TEST(SupernodalCholesky, ReportsAMatrixThatIsNotPositiveDefinite) {
   std::mt19937 rng(3);
   Common common;
   Sparse m = random_normal_equations(rng, 8, 15, /*shift=*/200.0);
-  cholmod_sparse a = view(m);
+  cholmod_sparse a = upper_triangle_view(m);
   SupernodalCholesky f;
   f.analyse(&a, &common.c);
   EXPECT_FALSE(f.factorize(&a));
@@ -137,7 +119,7 @@ TEST(SupernodalCholesky, RepeatsItselfBitForBit) {
   std::mt19937 rng(5);
   Common common;
   Sparse m = random_normal_equations(rng, 40, 90);
-  cholmod_sparse a = view(m);
+  cholmod_sparse a = upper_triangle_view(m);
   SupernodalCholesky first, second;
   first.analyse(&a, &common.c);
   second.analyse(&a, &common.c);

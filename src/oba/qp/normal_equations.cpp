@@ -2,6 +2,8 @@
 
 #include <cholmod.h>
 
+#include "oba/qp/cholmod_view.h"
+
 #include <algorithm>
 #include <new>
 
@@ -117,17 +119,7 @@ void NormalEquations::analyse(const SparseMatrix& P) {
   const int entries = static_cast<int>(inner.size());
 
   // Fill-reducing order (AMD) of that pattern.
-  cholmod_sparse pattern{};
-  pattern.nrow = pattern.ncol = static_cast<std::size_t>(n_);
-  pattern.nzmax = static_cast<std::size_t>(entries);
-  pattern.p = outer.data();
-  pattern.i = inner.data();
-  pattern.stype = 1;
-  pattern.itype = CHOLMOD_INT;
-  pattern.xtype = CHOLMOD_PATTERN;
-  pattern.dtype = CHOLMOD_DOUBLE;
-  pattern.sorted = 1;
-  pattern.packed = 1;
+  cholmod_sparse pattern = upper_triangle_view(n_, outer.data(), inner.data());
   std::vector<int> order(at(n_)), position(at(n_));
   if (cholmod_amd(&pattern, nullptr, 0, order.data(), common_) == 0) throw std::bad_alloc();
   for (int k = 0; k < n_; ++k) position[at(order[at(k)])] = k;
