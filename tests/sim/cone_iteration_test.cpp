@@ -11,9 +11,9 @@ namespace oba {
 namespace {
 
 // Frames 37-82: ten cubes in the shaft, about 45 contacts, the upper cubes
-// landing and sliding on the ones below. Stopping at the tip moves a frame
-// can show and extrapolating parallel moves, 9.0 acceleration QPs a frame;
-// stopping at the tight/slack tolerance took 17.4, most frames at the cap.
+// landing and sliding on the ones below. Stopping at the tight/slack
+// tolerance took 17.4 acceleration QPs a frame, most frames at the cap;
+// stopping at the tip moves a frame can show takes far fewer.
 TEST(ConeIteration, LandingStackFramesSolveFarBelowTheCap) {
   Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/stack.json");
   ASSERT_TRUE(loaded.ok()) << loaded.error();
