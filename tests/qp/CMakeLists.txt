@@ -10,6 +10,7 @@ oba_add_test(qp_test
     kkt_system_test.cpp
     normal_equations_test.cpp
     supernodal_cholesky_test.cpp
+    simplicial_ldlt_test.cpp
     isolated_solver_test.cpp
     synthetic_position_update.cpp
   LIBS oba_qp)

@@ -6,6 +6,8 @@ add_library(oba_qp STATIC
   solver.cpp
   clp_solver.cpp
   standard_form.cpp
+  row_compressed.cpp
+  simplicial_ldlt.cpp
   kkt_system.cpp
   normal_equations.cpp
   supernodal_cholesky.cpp

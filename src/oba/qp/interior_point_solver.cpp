@@ -49,10 +49,12 @@ class StallWatch {
 }  // namespace
 
 void InteriorPointSolver::set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) {
-  warm_x_ = x;
-  warm_y_ = y;
-  warm_z_ = z;
-  has_warm_start_ = true;
+  grown_head(warm_x_, x.size()) = x;
+  grown_head(warm_y_, y.size()) = y;
+  grown_head(warm_z_, z.size()) = z;
+  has_warm_start_ = x.size() == z.size();
+  warm_n_ = x.size();
+  warm_m_ = y.size();
 }
 
 void InteriorPointSolver::compute_residuals_scaled() {
@@ -91,7 +93,7 @@ bool InteriorPointSolver::factorize() {
   return false;
 }
 
-void InteriorPointSolver::solve_direction(const Eigen::VectorXd& rc_lo, const Eigen::VectorXd& rc_hi, Direction& d) {
+void InteriorPointSolver::solve_direction(const VectorView& rc_lo, const VectorView& rc_hi, Direction& d) {
   const int n = form_.n;
   const int m = form_.m;
   // Eliminate the slacks and multipliers: Δŷ_k = ξ_k − D_k (CΔx)_k.
@@ -144,7 +146,7 @@ double InteriorPointSolver::max_step(const Direction& d) const {
   return alpha;
 }
 
-bool InteriorPointSolver::primal_infeasibility_certificate() const {
+bool InteriorPointSolver::primal_infeasibility_certificate() {
   // Farkas: with ŷ split into z_lo, z_hi ≥ 0 (and free ŷ on equalities), every
   // feasible x gives 0 ≤ z_loᵀ(v − lo) + z_hiᵀ(hi − v) = ŷᵀCx − support, so
   // support > ‖Cᵀŷ‖∞·‖x‖₁ rules all x out. Relative to the support, the test
@@ -157,11 +159,12 @@ bool InteriorPointSolver::primal_infeasibility_certificate() const {
   }
   if (!(support > 0.0)) return false;
   const int n = form_.n;
-  const double cty = (y_hat_.head(n) + form_.A.transpose() * y_hat_.tail(form_.m)).lpNorm<Eigen::Infinity>();
-  return cty <= settings.eps_infeasible * support;
+  product_n_.noalias() = form_.A.transpose() * y_hat_.tail(form_.m);
+  product_n_ += y_hat_.head(n);
+  return product_n_.lpNorm<Eigen::Infinity>() <= settings.eps_infeasible * support;
 }
 
-bool InteriorPointSolver::dual_infeasibility_certificate(const Eigen::VectorXd& dx) const {
+bool InteriorPointSolver::dual_infeasibility_certificate(const VectorView& dx) {
   // A ray d with P̄d = 0, q̄ᵀd < 0 and Cd inside the recession cone of the
   // bounds proves the objective unbounded below, given a feasible point.
   if (x_.size() == 0 || x_.lpNorm<Eigen::Infinity>() < kDivergedNorm) return false;
@@ -170,9 +173,11 @@ bool InteriorPointSolver::dual_infeasibility_certificate(const Eigen::VectorXd& 
   const double qd = form_.q.dot(dx) / scale;
   if (qd >= 0.0) return false;
   const double tol = kRayTolerance * -qd;
-  if ((form_.P.selfadjointView<Eigen::Upper>() * dx).lpNorm<Eigen::Infinity>() / scale > tol) return false;
+  product_n_.noalias() = form_.P.selfadjointView<Eigen::Upper>() * dx;
+  if (product_n_.lpNorm<Eigen::Infinity>() / scale > tol) return false;
   const int n = form_.n;
-  const Eigen::VectorXd ad = form_.A * dx;
+  VectorView& ad = product_m_;
+  ad.noalias() = form_.A * dx;
   for (int k = 0; k < total_; ++k) {
     const double cd = (k < n ? dx[k] : ad[k - n]) / scale;
     if (is_eq_[k] != 0.0 && std::abs(cd) > tol) return false;
@@ -194,8 +199,8 @@ void InteriorPointSolver::initialise() {
     if (k < n) dx_diag_[k] = bounded ? 1.0 : 0.0;
     else e_diag_[k - n] = is_eq_[k] != 0.0 ? 0.0 : 1.0;
   }
-  x_.setZero(n);
-  y_hat_.setZero(total_);
+  x_.setZero();
+  y_hat_.setZero();
   if (!kkt_.factorize(dx_diag_, e_diag_, rho_, delta_)) {
     rho_ *= kRegularisationGrowth;
     delta_ *= kRegularisationGrowth;
@@ -220,14 +225,14 @@ void InteriorPointSolver::initialise() {
 
 bool InteriorPointSolver::warm_initialise(const Problem& problem) {
   const int n = form_.n;
-  if (warm_x_.size() != n || warm_y_.size() != problem.num_constraints() || warm_z_.size() != n) return false;
+  if (warm_n_ != n || warm_m_ != problem.num_constraints()) return false;
   // Primal point from the warm start; multipliers from its duals, both kept a
   // margin θ away from zero so that the first steps are not blocked.
   constexpr double theta = 1e-2;
-  x_ = warm_x_.cwiseQuotient(form_.d);
+  x_ = warm_x_.head(n).cwiseQuotient(form_.d);
   v_.head(n) = x_;
   v_.tail(form_.m).noalias() = form_.A * x_;
-  y_hat_.setZero(total_);
+  y_hat_.setZero();
   for (int k = 0; k < total_; ++k) {
     double dual = 0.0;  // scaled dual of entry k
     if (k < n) dual = warm_z_[k] * form_.c * form_.d[k];
@@ -260,8 +265,8 @@ Result InteriorPointSolver::solve(const Problem& problem) {
   if (form_.trivially_infeasible) {
     has_warm_start_ = false;
     result.status = Status::PrimalInfeasible;
-    result.objective = problem.objective(result.x);
-    result.residuals = compute_residuals(problem, result.x, result.y, result.z);
+    result.residuals = compute_residuals(problem, result.x, result.y, result.z, residual_scratch_);
+    result.objective = result.residuals.primal_objective;
     result.seconds = elapsed();
     return result;
   }
@@ -309,7 +314,8 @@ Result InteriorPointSolver::solve(const Problem& problem) {
 
   result.status = status;
   result.iterations = iteration;
-  result.objective = problem.objective(result.x);
+  // ½xᵀPx + qᵀx + r at result.x, which the last residuals were computed at.
+  result.objective = result.residuals.primal_objective;
   result.seconds = elapsed();
   return result;
 }
@@ -317,9 +323,15 @@ Result InteriorPointSolver::solve(const Problem& problem) {
 void InteriorPointSolver::start_iterate(const Problem& problem) {
   const int n = form_.n;
   const int m = form_.m;
-  has_lo_.resize(total_);
-  has_hi_.resize(total_);
-  is_eq_.resize(total_);
+  carve(storage_, {{&has_lo_, total_}, {&has_hi_, total_}, {&is_eq_, total_},
+                   {&x_, n}, {&y_hat_, total_}, {&s_lo_, total_}, {&z_lo_, total_}, {&s_hi_, total_}, {&z_hi_, total_},
+                   {&v_, total_}, {&r_d_, n}, {&r_lo_, total_}, {&r_hi_, total_}, {&r_eq_, total_},
+                   {&dx_diag_, n}, {&e_diag_, m}, {&xi_, total_}, {&bx_, n}, {&by_, m}, {&w_, m}, {&dv_, total_},
+                   {&rc_lo_, total_}, {&rc_hi_, total_}, {&product_n_, n}, {&product_m_, m},
+                   {&affine_.x, n}, {&affine_.y_eq, total_}, {&affine_.s_lo, total_}, {&affine_.z_lo, total_},
+                   {&affine_.s_hi, total_}, {&affine_.z_hi, total_},
+                   {&combined_.x, n}, {&combined_.y_eq, total_}, {&combined_.s_lo, total_}, {&combined_.z_lo, total_},
+                   {&combined_.s_hi, total_}, {&combined_.z_hi, total_}});
   sides_ = 0;
   for (int k = 0; k < total_; ++k) {
     const bool eq = k >= n && form_.lo[k] == form_.hi[k];
@@ -328,18 +340,12 @@ void InteriorPointSolver::start_iterate(const Problem& problem) {
     has_hi_[k] = !eq && std::isfinite(form_.hi[k]) ? 1.0 : 0.0;
     sides_ += static_cast<int>(has_lo_[k] + has_hi_[k]);
   }
-  for (Eigen::VectorXd* vec : {&s_lo_, &z_lo_, &s_hi_, &z_hi_, &v_, &r_lo_, &r_hi_, &r_eq_, &xi_, &dv_, &rc_lo_, &rc_hi_})
-    vec->setZero(total_);
+  for (VectorView* vec : {&s_lo_, &z_lo_, &s_hi_, &z_hi_, &v_, &r_lo_, &r_hi_, &r_eq_, &xi_, &dv_, &rc_lo_, &rc_hi_})
+    vec->setZero();
   for (Direction* d : {&affine_, &combined_}) {
-    d->x.setZero(n);
-    for (Eigen::VectorXd* vec : {&d->y_eq, &d->s_lo, &d->z_lo, &d->s_hi, &d->z_hi}) vec->setZero(total_);
+    for (VectorView* vec : {&d->x, &d->y_eq, &d->s_lo, &d->z_lo, &d->s_hi, &d->z_hi}) vec->setZero();
   }
-  r_d_.setZero(n);
-  dx_diag_.setZero(n);
-  bx_.setZero(n);
-  e_diag_.setZero(m);
-  by_.setZero(m);
-  w_.setZero(m);
+  for (VectorView* vec : {&r_d_, &dx_diag_, &bx_, &e_diag_, &by_, &w_}) vec->setZero();
   rho_ = kRegularisation;
   delta_ = kRegularisation;
 

@@ -42,7 +42,8 @@ class InteriorPointSolver final : public Solver {
 
  private:
   struct Direction {
-    Eigen::VectorXd x, y_eq, s_lo, z_lo, s_hi, z_hi;
+    VectorView x{nullptr, 0}, y_eq{nullptr, 0}, s_lo{nullptr, 0}, z_lo{nullptr, 0}, s_hi{nullptr, 0},
+        z_hi{nullptr, 0};
   };
 
   // The steps of solve, Mehrotra's predictor-corrector method: the sides of
@@ -58,30 +59,38 @@ class InteriorPointSolver final : public Solver {
   bool warm_initialise(const Problem& problem);
   void compute_residuals_scaled();
   bool factorize();
-  void solve_direction(const Eigen::VectorXd& rc_lo, const Eigen::VectorXd& rc_hi, Direction& d);
+  void solve_direction(const VectorView& rc_lo, const VectorView& rc_hi, Direction& d);
   double max_step(const Direction& d) const;
   double complementarity() const;
-  bool primal_infeasibility_certificate() const;
-  bool dual_infeasibility_certificate(const Eigen::VectorXd& dx) const;
+  bool primal_infeasibility_certificate();
+  bool dual_infeasibility_certificate(const VectorView& dx);
 
   StandardForm form_;
   ResidualScratch residual_scratch_;  // every iteration's residuals, without allocating
   KktSystem kkt_;
   int total_ = 0;  // n + m
+  // Every vector below is a view of the present QP's size into storage_,
+  // which grows to the largest QP met (carve): no allocation once warm.
+  Eigen::VectorXd storage_;
   // Masks of the sides present (1 or 0), and of the equality rows.
-  Eigen::VectorXd has_lo_, has_hi_, is_eq_;
+  VectorView has_lo_{nullptr, 0}, has_hi_{nullptr, 0}, is_eq_{nullptr, 0};
   int sides_ = 0;
   // Iterate.
-  Eigen::VectorXd x_, y_hat_, s_lo_, z_lo_, s_hi_, z_hi_;
+  VectorView x_{nullptr, 0}, y_hat_{nullptr, 0}, s_lo_{nullptr, 0}, z_lo_{nullptr, 0}, s_hi_{nullptr, 0},
+      z_hi_{nullptr, 0};
   // Residuals: r_d = P̄x + q̄ − Cᵀŷ, r_lo = v − s_lo − lo, r_hi = v + s_hi − hi, r_eq = v − lo.
-  Eigen::VectorXd v_, r_d_, r_lo_, r_hi_, r_eq_;
-  // Newton system pieces.
-  Eigen::VectorXd dx_diag_, e_diag_, xi_, bx_, by_, w_, dv_, rc_lo_, rc_hi_;
+  VectorView v_{nullptr, 0}, r_d_{nullptr, 0}, r_lo_{nullptr, 0}, r_hi_{nullptr, 0}, r_eq_{nullptr, 0};
+  // Newton system pieces, and the certificates' products.
+  VectorView dx_diag_{nullptr, 0}, e_diag_{nullptr, 0}, xi_{nullptr, 0}, bx_{nullptr, 0}, by_{nullptr, 0},
+      w_{nullptr, 0}, dv_{nullptr, 0}, rc_lo_{nullptr, 0}, rc_hi_{nullptr, 0}, product_n_{nullptr, 0},
+      product_m_{nullptr, 0};
   Direction affine_, combined_;
   double rho_ = 1e-8, delta_ = 1e-8;
   double last_solve_error_ = 0.0;
-  // Warm start, in the original problem's units.
+  // Warm start, in the original problem's units, in the heads of buffers
+  // that only grow (grown_head), of these sizes.
   Eigen::VectorXd warm_x_, warm_y_, warm_z_;
+  Eigen::Index warm_n_ = 0, warm_m_ = 0;
   bool has_warm_start_ = false;
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace oba::qp {
 
@@ -51,40 +52,26 @@ void KktSystem::setup(const SparseMatrix& P, const SparseMatrix& A, LinearSystem
     remember_pattern(A, a_outer_, a_inner_);
     analysed_ = true;
   }
-  rhs_.resize(size);
-  sol_.resize(size);
-  residual_.resize(size);
-  correction_.resize(size);
-  permuted_.resize(size);
-  product_.resize(size);
+  carve(storage_, {{&rhs_, size}, {&sol_, size}, {&residual_, size}, {&correction_, size}, {&permuted_, size},
+                   {&product_, size}});
 }
 
 void KktSystem::setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& A, bool reuse) {
   const int size = n_ + m_;
 
-  // Rows of A (A's transpose, compressed by row), for the columns of Aᵀ.
-  row_outer_.assign(static_cast<std::size_t>(m_) + 1, 0);
-  for (int j = 0; j < n_; ++j)
-    for (SparseMatrix::InnerIterator it(A, j); it; ++it) ++row_outer_[static_cast<std::size_t>(it.row()) + 1];
-  for (int i = 0; i < m_; ++i) row_outer_[static_cast<std::size_t>(i) + 1] += row_outer_[static_cast<std::size_t>(i)];
-  row_fill_.assign(row_outer_.begin(), row_outer_.end() - 1);
-  row_col_.resize(static_cast<std::size_t>(A.nonZeros()));
-  row_value_.resize(static_cast<std::size_t>(A.nonZeros()));
-  for (int j = 0; j < n_; ++j)
-    for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
-      const auto slot = static_cast<std::size_t>(row_fill_[static_cast<std::size_t>(it.row())]++);
-      row_col_[slot] = j;
-      row_value_[slot] = it.value();
-    }
+  // Rows of A, for the columns of Aᵀ.
+  a_rows_.assign(A);
+  const SparseView a_rows = a_rows_.view();
 
   // Unpermuted upper triangle of K, every diagonal entry present. Column j < n
   // holds P's column j; column n+i holds row i of A (a column of Aᵀ).
-  SparseMatrix& k = unpermuted_;
-  k.resize(size, size);  // keeps its storage when the size is the same
-  k.resizeNonZeros(P.nonZeros() + A.nonZeros() + size);
-  int* outer = k.outerIndexPtr();
-  int* inner = k.innerIndexPtr();
-  double* value = k.valuePtr();
+  const auto entries = static_cast<std::size_t>(P.nonZeros() + A.nonZeros() + size);
+  k_outer_.resize(static_cast<std::size_t>(size) + 1);
+  k_inner_.resize(entries);
+  k_value_.resize(entries);
+  int* outer = k_outer_.data();
+  int* inner = k_inner_.data();
+  double* value = k_value_.data();
   diagonal_index_.resize(static_cast<std::size_t>(size));
   grown_head(base_diagonal_, size).setZero();
   int pos = 0;
@@ -104,40 +91,70 @@ void KktSystem::setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& 
   }
   for (int i = 0; i < m_; ++i) {
     outer[n_ + i] = pos;
-    for (int q = row_outer_[static_cast<std::size_t>(i)]; q < row_outer_[static_cast<std::size_t>(i) + 1]; ++q) {
-      inner[pos] = row_col_[static_cast<std::size_t>(q)];
-      value[pos++] = row_value_[static_cast<std::size_t>(q)];
+    for (SparseView::InnerIterator it(a_rows, i); it; ++it) {
+      inner[pos] = static_cast<int>(it.index());
+      value[pos++] = it.value();
     }
     diagonal_index_[static_cast<std::size_t>(n_ + i)] = pos;
     inner[pos] = n_ + i;
     value[pos++] = 0.0;
   }
   outer[size] = pos;
-  k.resizeNonZeros(pos);
 
   if (!reuse) {
-    // Fill-reducing order of the quasi-definite matrix, as SimplicialLDLT
-    // would choose it, but applied here once so that factorize() works on a
-    // matrix already in order and the index maps stay valid.
+    // Fill-reducing order of the quasi-definite matrix, applied here once
+    // so that factorize() works on a matrix already in order and the index
+    // maps stay valid.
     Eigen::AMDOrdering<int> amd;
-    amd(k.selfadjointView<Eigen::Upper>(), perm_inverse_);
-    perm_ = perm_inverse_.inverse();
-    // Label each entry with its index, permute, and read the labels back.
-    SparseMatrix labels = k;
-    for (int q = 0; q < pos; ++q) labels.valuePtr()[q] = q;
-    kkt_.resize(size, size);
-    kkt_.selfadjointView<Eigen::Upper>() = labels.selfadjointView<Eigen::Upper>().twistedBy(perm_);
-    value_map_.assign(static_cast<std::size_t>(pos), 0);
-    for (int q = 0; q < kkt_.nonZeros(); ++q)
-      value_map_[static_cast<std::size_t>(std::lround(kkt_.valuePtr()[q]))] = q;
-    ldlt_.analyzePattern(kkt_);
+    amd(SparseView(size, size, pos, outer, inner, value).selfadjointView<Eigen::Upper>(), amd_order_);
+    order_.assign(amd_order_.indices().data(), amd_order_.indices().data() + size);
+    position_.resize(static_cast<std::size_t>(size));
+    for (int c = 0; c < size; ++c) position_[static_cast<std::size_t>(order_[static_cast<std::size_t>(c)])] = c;
+    permute();
+    ldlt_.analyse(kkt());
     ++analyses_;
   }
-  double* kkt_values = kkt_.valuePtr();
+  double* kkt_values = kkt_value_.data();
   for (int q = 0; q < pos; ++q) kkt_values[value_map_[static_cast<std::size_t>(q)]] = value[q];
   diag_position_.resize(static_cast<std::size_t>(size));
   for (int c = 0; c < size; ++c)
     diag_position_[static_cast<std::size_t>(c)] = value_map_[static_cast<std::size_t>(diagonal_index_[static_cast<std::size_t>(c)])];
+}
+
+void KktSystem::permute() {
+  // Entry (i, j) of the upper triangle goes to (min, max) of their
+  // positions; each column of the result holds its entries in the order of
+  // the columns j they came from (as Eigen's twistedBy places them, which
+  // fixes the factorisation's order of operations).
+  const int size = n_ + m_;
+  const auto pos = static_cast<std::size_t>(k_outer_[static_cast<std::size_t>(size)]);
+  kkt_outer_.assign(static_cast<std::size_t>(size) + 1, 0);
+  kkt_inner_.resize(pos);
+  kkt_value_.resize(pos);
+  value_map_.resize(pos);
+  auto target = [&](int q, int j) {
+    const int a = position_[static_cast<std::size_t>(k_inner_[static_cast<std::size_t>(q)])];
+    const int b = position_[static_cast<std::size_t>(j)];
+    return std::pair{std::min(a, b), std::max(a, b)};
+  };
+  for (int j = 0; j < size; ++j)
+    for (int q = k_outer_[static_cast<std::size_t>(j)]; q < k_outer_[static_cast<std::size_t>(j) + 1]; ++q)
+      ++kkt_outer_[static_cast<std::size_t>(target(q, j).second) + 1];
+  for (int c = 0; c < size; ++c) kkt_outer_[static_cast<std::size_t>(c) + 1] += kkt_outer_[static_cast<std::size_t>(c)];
+  column_fill_.assign(kkt_outer_.begin(), kkt_outer_.end() - 1);
+  for (int j = 0; j < size; ++j)
+    for (int q = k_outer_[static_cast<std::size_t>(j)]; q < k_outer_[static_cast<std::size_t>(j) + 1]; ++q) {
+      const auto [row, col] = target(q, j);
+      const int slot = column_fill_[static_cast<std::size_t>(col)]++;
+      kkt_inner_[static_cast<std::size_t>(slot)] = row;
+      value_map_[static_cast<std::size_t>(q)] = slot;
+    }
+}
+
+SparseView KktSystem::kkt() const {
+  const int size = n_ + m_;
+  return {size, size, kkt_outer_[static_cast<std::size_t>(size)], kkt_outer_.data(), kkt_inner_.data(),
+          kkt_value_.data()};
 }
 
 bool KktSystem::factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const Eigen::VectorXd> e, double rho,
@@ -145,23 +162,23 @@ bool KktSystem::factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref<const
   grown_head(dx_, n_) = dx;
   grown_head(e_, m_) = e;
   if (form_ == LinearSystem::NormalEquations) return normal_.factorize(dx, e, rho, delta);
-  double* values = kkt_.valuePtr();
+  double* values = kkt_value_.data();
   for (int j = 0; j < n_; ++j) values[diag_position_[static_cast<std::size_t>(j)]] = base_diagonal_[j] + dx[j] + rho;
   for (int i = 0; i < m_; ++i) values[diag_position_[static_cast<std::size_t>(n_ + i)]] = -(e[i] + delta);
-  ldlt_.factorize_in_order(kkt_);
-  if (ldlt_.info() != Eigen::Success) return false;
+  factored_ = ldlt_.factorize(kkt());
+  if (!factored_) return false;
   // Quasi-definite inertia: exactly n positive pivots. Anything else means
   // the factorisation lost the structure to rounding (or P is not PSD).
-  const Eigen::VectorXd& d = ldlt_.vectorD();
+  const std::vector<double>& d = ldlt_.diagonal();
   int positive = 0;
-  for (Eigen::Index k = 0; k < d.size(); ++k) {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(ldlt_.size()); ++k) {
     if (!std::isfinite(d[k])) return false;
     positive += d[k] > 0.0;
   }
   return positive == n_;
 }
 
-void KktSystem::multiply_unregularised(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+void KktSystem::multiply_unregularised(const VectorView& v, VectorView& out) const {
   out.head(n_).noalias() = P_->selfadjointView<Eigen::Upper>() * v.head(n_);
   out.head(n_) += dx_.head(n_).cwiseProduct(v.head(n_));
   out.head(n_).noalias() += A_->transpose() * v.tail(m_);
@@ -174,10 +191,11 @@ void KktSystem::solve_regularised() {
     normal_.solve(residual_.head(n_), residual_.tail(m_), correction_.head(n_), correction_.tail(m_));
     return;
   }
-  permuted_.noalias() = perm_ * residual_;
-  correction_ = ldlt_.solve(permuted_);
-  permuted_.noalias() = perm_inverse_ * correction_;
-  correction_.swap(permuted_);
+  // After a failed factorisation the correction stays as it was.
+  if (!factored_) return;
+  for (int c = 0; c < n_ + m_; ++c) permuted_[position_[static_cast<std::size_t>(c)]] = residual_[c];
+  ldlt_.solve(permuted_);
+  for (int c = 0; c < n_ + m_; ++c) correction_[c] = permuted_[position_[static_cast<std::size_t>(c)]];
 }
 
 double KktSystem::solve(Eigen::Ref<const Eigen::VectorXd> bx, Eigen::Ref<const Eigen::VectorXd> by,

@@ -28,19 +28,12 @@
 #include "oba/qp/problem.h"
 #include "oba/qp/solver.h"
 
-#include <Eigen/SparseCholesky>
+#include "oba/qp/row_compressed.h"
+#include "oba/qp/simplicial_ldlt.h"
 
 #include <vector>
 
 namespace oba::qp {
-
-// SimplicialLDLT of a matrix already in its elimination order (NaturalOrdering),
-// factored in place: Eigen's factorize() would first copy it into a fresh
-// matrix, an allocation per factorisation.
-class InOrderLdlt : public Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>> {
- public:
-  void factorize_in_order(const SparseMatrix& a) { factorize_preordered<true>(a); }
-};
 
 class KktSystem {
  public:
@@ -69,8 +62,11 @@ class KktSystem {
   int analyses() const { return analyses_; }
 
  private:
-  void multiply_unregularised(const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
+  void multiply_unregularised(const VectorView& v, VectorView& out) const;
   void setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& A, bool reuse);
+  // The permuted K's pattern and value_map_ from K's and the order.
+  void permute();
+  SparseView kkt() const;
   // correction_ = K⁻¹ residual_ with the regularised factorisation.
   void solve_regularised();
 
@@ -80,23 +76,33 @@ class KktSystem {
   int n_ = 0, m_ = 0;
   const SparseMatrix* P_ = nullptr;
   const SparseMatrix* A_ = nullptr;
-  SparseMatrix unpermuted_;          // upper triangle of K in the original order
-  SparseMatrix kkt_;                 // permuted upper triangle of K
-  std::vector<int> row_outer_, row_fill_, row_col_;  // A compressed by row
-  std::vector<double> row_value_;
-  std::vector<int> diagonal_index_;  // place of K(k,k) in unpermuted_
+  // The upper triangle of K in the original order, and permuted (compressed
+  // columns, on arrays that only grow).
+  std::vector<int> k_outer_, k_inner_;
+  std::vector<double> k_value_;
+  std::vector<int> kkt_outer_, kkt_inner_;
+  std::vector<double> kkt_value_;
+  std::vector<int> column_fill_;  // permute()'s next free place per column
+  RowCompressed a_rows_;  // Aᵀ: column i is row i of A
+  std::vector<int> diagonal_index_;  // place of K(k,k) in k_inner_ and k_value_
   std::vector<int> value_map_;       // entry of the unpermuted K -> place in kkt_'s values
   std::vector<int> diag_position_;   // place of K(k,k) in kkt_'s values, k in original order
   Eigen::VectorXd base_diagonal_;    // diagonal of [P 0; 0 0]
   Eigen::VectorXd dx_, e_;           // current diagonals (heads), for refinement
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm_, perm_inverse_;
-  InOrderLdlt ldlt_;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd_order_;
+  std::vector<int> order_;     // row c of the permuted K is row order_[c] of K
+  std::vector<int> position_;  // and row c of K is row position_[c] of the permuted K
+  SimplicialLdlt ldlt_;
+  bool factored_ = false;  // the last factorize() succeeded
   // Patterns of the last setup, to detect re-use.
   std::vector<int> p_outer_, p_inner_, a_outer_, a_inner_;
   bool analysed_ = false;
   int analyses_ = 0;
-  // Work vectors.
-  Eigen::VectorXd rhs_, sol_, residual_, correction_, permuted_, product_;
+  // Work vectors of n + m entries, views into storage_, which grows to the
+  // largest system met (carve, solver.h).
+  Eigen::VectorXd storage_;
+  VectorView rhs_{nullptr, 0}, sol_{nullptr, 0}, residual_{nullptr, 0}, correction_{nullptr, 0},
+      permuted_{nullptr, 0}, product_{nullptr, 0};
 };
 
 }  // namespace oba::qp

@@ -77,25 +77,25 @@ bool NormalEquations::setup(const SparseMatrix& P, const SparseMatrix& A, bool r
   A_ = &A;
   n_ = static_cast<int>(P.cols());
   m_ = static_cast<int>(A.rows());
-  at_ = A.transpose();  // column r of at_ is row r of A
+  a_rows_.assign(A);
   const bool analysed = !reuse || matrix_ == nullptr;
   if (analysed) analyse(P);
+  const SparseView a_rows = a_rows_.view();  // column r: row r of A
   // The products a_rc · a_rj (c ≤ j), in the order analyse() placed them:
   // by column j, then by row r of column j, then by c along row r.
   product_.resize(product_place_.size());
   std::size_t k = 0;
   for (int j = 0; j < n_; ++j)
     for (SparseMatrix::InnerIterator rj(A, j); rj; ++rj)
-      for (SparseMatrix::InnerIterator rc(at_, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc)
+      for (SparseView::InnerIterator rc(a_rows, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc)
         product_[k++] = rc.value() * rj.value();
-  w_.resize(m_);
-  ax_.resize(m_);
-  x_.resize(n_);
+  carve(storage_, {{&w_, m_}, {&ax_, m_}, {&x_, n_}});
   return analysed;
 }
 
 void NormalEquations::analyse(const SparseMatrix& P) {
   release();
+  const SparseView a_rows = a_rows_.view();  // column r: row r of A
   // The upper triangle of N unpermuted, column by column: the diagonal, P's
   // entries, and c ≤ j for every row r through j and c on r. A marker per
   // row index makes each column's set without sorting the products.
@@ -111,7 +111,7 @@ void NormalEquations::analyse(const SparseMatrix& P) {
     add(j);
     for (SparseMatrix::InnerIterator it(P, j); it; ++it) add(static_cast<int>(it.row()));
     for (SparseMatrix::InnerIterator rj(*A_, j); rj; ++rj)
-      for (SparseMatrix::InnerIterator rc(at_, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc)
+      for (SparseView::InnerIterator rc(a_rows, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc)
         add(static_cast<int>(rc.row()));
     std::sort(inner.begin() + static_cast<std::ptrdiff_t>(begin), inner.end());
     outer[at(j) + 1] = static_cast<int>(inner.size());
@@ -173,7 +173,7 @@ void NormalEquations::analyse(const SparseMatrix& P) {
     diag_place_[at(j)] = where[at(j)];
     for (SparseMatrix::InnerIterator it(P, j); it; ++it) p_place_.push_back(where[at(static_cast<int>(it.row()))]);
     for (SparseMatrix::InnerIterator rj(*A_, j); rj; ++rj)
-      for (SparseMatrix::InnerIterator rc(at_, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc) {
+      for (SparseView::InnerIterator rc(a_rows, static_cast<int>(rj.row())); rc && rc.row() <= j; ++rc) {
         product_place_.push_back(where[at(static_cast<int>(rc.row()))]);
         product_row_.push_back(static_cast<int>(rj.row()));
       }

@@ -24,6 +24,8 @@
 #pragma once
 
 #include "oba/qp/problem.h"
+#include "oba/qp/solver.h"
+#include "oba/qp/row_compressed.h"
 #include "oba/qp/supernodal_cholesky.h"
 
 #include <vector>
@@ -73,7 +75,7 @@ class NormalEquations {
   bool supernodal_ = false;                   // factored by supernodal_factor_ instead
   SupernodalCholesky supernodal_factor_;
   cholmod_dense_struct* rhs_ = nullptr;  // the solves' vector, in N's order
-  SparseMatrix at_;                  // Aᵀ: column r is row r of A
+  RowCompressed a_rows_;  // Aᵀ: column r is row r of A
   std::vector<int> order_;           // N is stored as N(order_, order_) (AMD)
   // N's values = P's entries + diagonal + Σ w_r · a_rc a_rj, each scattered to its place.
   std::vector<int> p_place_;         // place of each stored entry of P
@@ -81,7 +83,10 @@ class NormalEquations {
   std::vector<int> product_place_;   // place of each product a_rc · a_rj
   std::vector<int> product_row_;     // its row r
   std::vector<double> product_;      // its value
-  Eigen::VectorXd w_, ax_, x_;
+  // W's diagonal and the solves' products: views into storage_, which grows
+  // to the largest system met (carve, solver.h).
+  Eigen::VectorXd storage_;
+  VectorView w_{nullptr, 0}, ax_{nullptr, 0}, x_{nullptr, 0};
 };
 
 }  // namespace oba::qp

@@ -60,7 +60,7 @@ class Polisher {
   void classify(int index, double value, double lo, double hi, double dual);
   void add_violated(int index, double value, double lo, double hi, double tolerance);
   void build_constraints(const Problem& p, bool active_only);
-  int row_of(const Active& a, int m) const;
+  int row_of(const Active& a) const;
   bool solve_on_active_set(const Problem& p, KktSystem& kkt, const Effort& effort);
 
   std::vector<Active> active_, kept_;
@@ -138,7 +138,7 @@ void Polisher::build_constraints(const Problem& p, bool active_only) {
   c_.resizeNonZeros(pos);
 }
 
-int Polisher::row_of(const Active& a, int) const { return row_of_[static_cast<size_t>(a.index)]; }
+int Polisher::row_of(const Active& a) const { return row_of_[static_cast<size_t>(a.index)]; }
 
 // Solves the equality-constrained QP of active_: the point x_ and, in w_ on
 // each active constraint's row of C, its dual with the opposite sign (the
@@ -149,14 +149,14 @@ int Polisher::row_of(const Active& a, int) const { return row_of_[static_cast<si
 // (Cx)_r / E, a few 1e-20), an active one E = 0.
 // Returns false if the factorisation fails or the point is not finite.
 bool Polisher::solve_on_active_set(const Problem& p, KktSystem& kkt, const Effort& effort) {
-  const int n = p.num_variables(), m = p.num_constraints();
+  const int n = p.num_variables();
   const int rows = static_cast<int>(c_.rows());
   auto e = grown_head(e_, rows);
   auto rhs_y = grown_head(rhs_y_, rows);
   e.setConstant(kInactive);
   rhs_y.setZero();
   for (const Active& a : active_) {
-    const int r = row_of(a, m);
+    const int r = row_of(a);
     e[r] = 0.0;
     rhs_y[r] = a.value;
   }
@@ -201,7 +201,7 @@ bool Polisher::polish(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x0, Ei
     if (!solve_on_active_set(p, kkt, effort)) return false;
     kept_.clear();
     for (const Active& a : active_) {
-      const double dual = -w_[row_of(a, m)];
+      const double dual = -w_[row_of(a)];
       if (a.equality || (a.lower ? dual >= -tolerance : dual <= tolerance)) {
         kept_.push_back(a);
       } else {
@@ -229,7 +229,7 @@ bool Polisher::polish(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x0, Ei
   auto z = grown_head(z_, n);
   y.setZero();
   z.setZero();
-  for (const Active& a : active_) (a.index < m ? y[a.index] : z[a.index - m]) = -w_[row_of(a, m)];
+  for (const Active& a : active_) (a.index < m ? y[a.index] : z[a.index - m]) = -w_[row_of(a)];
   const auto x = x_.head(n);
   const Residuals polished = compute_residuals(p, x, y, z, scratch_);
   if (polished.primal_relative > std::max(tolerance, before.primal_relative) ||

@@ -20,6 +20,8 @@ namespace oba::qp {
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+/// A matrix of the same storage on arrays of the caller's.
+using SparseView = Eigen::Map<const SparseMatrix>;
 
 struct Problem {
   std::string name;

@@ -9,8 +9,10 @@
 
 #include "oba/qp/problem.h"
 
+#include <initializer_list>
 #include <memory>
 #include <string_view>
+#include <utility>
 
 namespace oba::qp {
 
@@ -73,6 +75,17 @@ Residuals compute_residuals(const Problem& problem, Eigen::Ref<const Eigen::Vect
 /// them: scratch vectors of QPs of changing sizes that stop allocating once
 /// they have met the largest.
 Eigen::VectorBlock<Eigen::VectorXd> grown_head(Eigen::VectorXd& buffer, Eigen::Index n);
+
+/// A view of a QP-sized vector: the head of a buffer that only grows.
+using VectorView = Eigen::Map<Eigen::VectorXd>;
+
+/// Points each of `views` at `size` entries of `buffer`, one after the
+/// other, growing the buffer if it is too short: the work vectors of QPs of
+/// changing sizes, which stop allocating once they have met the largest.
+/// Each view starts a whole number of cache lines into the buffer, so that
+/// it is aligned as a vector of its own would be and Eigen's vectorised
+/// reductions sum its entries in the same order.
+void carve(Eigen::VectorXd& buffer, std::initializer_list<std::pair<VectorView*, Eigen::Index>> views);
 
 /// The products Px, Ax and Aᵀy of compute_residuals, in the heads of buffers
 /// that only grow: a caller that keeps one computes residuals of QPs of any

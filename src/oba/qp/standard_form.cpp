@@ -19,18 +19,19 @@ double step_for(double norm) {
 }
 
 // Infinity norms of the columns of the symmetric matrix stored as `upper`
-// and of `a`, and of the rows of `a`.
-void norms(const SparseMatrix& upper, const SparseMatrix& a, Eigen::VectorXd& col, Eigen::VectorXd& row) {
-  col.setZero(upper.cols());
-  row.setZero(a.rows());
+// and of `a` (if given), and of the rows of `a`.
+void norms(const SparseMatrix& upper, const SparseMatrix* a, VectorView& col, VectorView& row) {
+  col.setZero();
+  row.setZero();
   for (int j = 0; j < upper.outerSize(); ++j)
     for (SparseMatrix::InnerIterator it(upper, j); it; ++it) {
       const double v = std::abs(it.value());
       col[j] = std::max(col[j], v);
       col[it.row()] = std::max(col[it.row()], v);
     }
-  for (int j = 0; j < a.outerSize(); ++j)
-    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+  if (a == nullptr) return;
+  for (int j = 0; j < a->outerSize(); ++j)
+    for (SparseMatrix::InnerIterator it(*a, j); it; ++it) {
       const double v = std::abs(it.value());
       col[j] = std::max(col[j], v);
       row[it.row()] = std::max(row[it.row()], v);
@@ -62,8 +63,12 @@ void build_standard_form(const Problem& p, StandardForm& f) {
   f.trivially_infeasible = false;
 
   // Nonzeros per row, and the (column, value) of the last one seen.
-  std::vector<int> count(static_cast<std::size_t>(m_original), 0), last_col(static_cast<std::size_t>(m_original), -1);
-  std::vector<double> last_value(static_cast<std::size_t>(m_original), 0.0);
+  std::vector<int>& count = f.count;
+  std::vector<int>& last_col = f.last_col;
+  std::vector<double>& last_value = f.last_value;
+  count.assign(static_cast<std::size_t>(m_original), 0);
+  last_col.assign(static_cast<std::size_t>(m_original), -1);
+  last_value.assign(static_cast<std::size_t>(m_original), 0.0);
   for (int j = 0; j < p.A.outerSize(); ++j)
     for (SparseMatrix::InnerIterator it(p.A, j); it; ++it) {
       if (it.value() == 0.0) continue;
@@ -73,13 +78,19 @@ void build_standard_form(const Problem& p, StandardForm& f) {
       last_value[i] = it.value();
     }
 
-  // Variable bounds, tightened by singleton rows.
-  Eigen::VectorXd xl = p.xl, xu = p.xu;
+  // Variable bounds, tightened by singleton rows. The vectors of n entries
+  // are placed now; those of m (the working rows) once m is known.
+  carve(f.bound_storage, {{&f.xl, n}, {&f.xu, n}});
+  VectorView& xl = f.xl;
+  VectorView& xu = f.xu;
+  xl = p.xl;
+  xu = p.xu;
   f.lo_source.assign(static_cast<std::size_t>(n), -1);
   f.hi_source.assign(static_cast<std::size_t>(n), -1);
   f.lo_coefficient.assign(static_cast<std::size_t>(n), 1.0);
   f.hi_coefficient.assign(static_cast<std::size_t>(n), 1.0);
-  std::vector<int> new_row(static_cast<std::size_t>(m_original), -1);
+  std::vector<int>& new_row = f.new_row;
+  new_row.assign(static_cast<std::size_t>(m_original), -1);
   f.row_source.clear();
   for (int i = 0; i < m_original; ++i) {
     const auto ui = static_cast<std::size_t>(i);
@@ -143,11 +154,13 @@ void build_standard_form(const Problem& p, StandardForm& f) {
   f.P = p.P;
 
   // Ruiz equilibration of [P Aᵀ; A 0].
-  f.d.setOnes(n);
-  f.e.setOnes(m);
-  Eigen::VectorXd col, row;
+  carve(f.storage, {{&f.q, n}, {&f.lo, n + m}, {&f.hi, n + m}, {&f.d, n}, {&f.e, m}, {&f.col_norm, n}, {&f.row_norm, m}});
+  VectorView& col = f.col_norm;
+  VectorView& row = f.row_norm;
+  f.d.setOnes();
+  f.e.setOnes();
   for (int k = 0; k < kRuizIterations; ++k) {
-    norms(f.P, a, col, row);
+    norms(f.P, &a, col, row);
     for (int j = 0; j < n; ++j) col[j] = step_for(col[j]);
     for (int i = 0; i < m; ++i) row[i] = step_for(row[i]);
     for (int j = 0; j < n; ++j)
@@ -158,7 +171,7 @@ void build_standard_form(const Problem& p, StandardForm& f) {
     f.e.array() *= row.array();
   }
   // Cost scaling: the objective's gradient of order one.
-  norms(f.P, SparseMatrix(0, n), col, row);
+  norms(f.P, nullptr, col, row);
   f.q = f.d.cwiseProduct(p.q);
   const double mean_p = n > 0 ? col.mean() : 0.0;
   const double q_norm = n > 0 ? f.q.lpNorm<Eigen::Infinity>() : 0.0;
@@ -168,8 +181,6 @@ void build_standard_form(const Problem& p, StandardForm& f) {
   f.q *= f.c;
 
   // Bounds of v = [x̄; Āx̄].
-  f.lo.resize(n + m);
-  f.hi.resize(n + m);
   for (int j = 0; j < n; ++j) {
     if (xl[j] == xu[j]) {  // held by its equality row instead
       f.lo[j] = -kInfinity;
@@ -191,7 +202,8 @@ void build_standard_form(const Problem& p, StandardForm& f) {
   }
 }
 
-void recover(const StandardForm& f, const Problem& p, const Eigen::VectorXd& x_bar, const Eigen::VectorXd& y_hat,
+void recover(const StandardForm& f, const Problem& p, Eigen::Ref<const Eigen::VectorXd> x_bar,
+             Eigen::Ref<const Eigen::VectorXd> y_hat,
              Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z) {
   const int n = f.n;
   x = f.d.cwiseProduct(x_bar);

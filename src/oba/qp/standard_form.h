@@ -20,6 +20,7 @@
 #pragma once
 
 #include "oba/qp/problem.h"
+#include "oba/qp/solver.h"
 
 #include <vector>
 
@@ -30,10 +31,12 @@ struct StandardForm {
   int m = 0;  ///< working rows
   SparseMatrix P;  ///< scaled, upper triangle
   SparseMatrix A;  ///< scaled working rows
-  Eigen::VectorXd q;
-  Eigen::VectorXd lo, hi;  ///< n + m bounds of v; lo == hi only on rows (equalities)
-  Eigen::VectorXd d, e;    ///< variable and row scaling
-  double c = 1.0;          ///< cost scaling
+  // The vectors are views of the present problem's size into storage,
+  // which grows to the largest problem met (carve, solver.h).
+  VectorView q{nullptr, 0};
+  VectorView lo{nullptr, 0}, hi{nullptr, 0};  ///< n + m bounds of v; lo == hi only on rows (equalities)
+  VectorView d{nullptr, 0}, e{nullptr, 0};    ///< variable and row scaling
+  double c = 1.0;                             ///< cost scaling
 
   /// Working row -> original row, or −(j+1) for the equality row of fixed variable j.
   std::vector<int> row_source;
@@ -44,6 +47,14 @@ struct StandardForm {
   /// Set when the bounds alone are contradictory (an empty row with 0 ∉ [l, u],
   /// or singleton rows whose bounds cross): the problem is primal infeasible.
   bool trivially_infeasible = false;
+
+  // build_standard_form's storage: the vectors above, the tightened
+  // variable bounds and the Ruiz norms (views too), and per original row its
+  // nonzeros, the last of them and its working row.
+  Eigen::VectorXd storage, bound_storage;
+  VectorView xl{nullptr, 0}, xu{nullptr, 0}, col_norm{nullptr, 0}, row_norm{nullptr, 0};
+  std::vector<int> count, last_col, new_row;
+  std::vector<double> last_value;
 };
 
 /// Builds `out` from `problem` (reusing out's storage).
@@ -51,7 +62,7 @@ void build_standard_form(const Problem& problem, StandardForm& out);
 
 /// Maps a solution of the standard form (x̄, and ŷ: one dual per entry of v)
 /// to the original problem's x, y (rows) and z (bounds).
-void recover(const StandardForm& form, const Problem& problem, const Eigen::VectorXd& x_bar,
-             const Eigen::VectorXd& y_hat, Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z);
+void recover(const StandardForm& form, const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x_bar,
+             Eigen::Ref<const Eigen::VectorXd> y_hat, Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z);
 
 }  // namespace oba::qp
