@@ -1,16 +1,20 @@
 // A warmed-up frame of a crowded scene (the paper's Cubejam) allocates
-// nothing outside the QP layer's set-up of each QP: the position update's
-// close pairs, critical vertices, iterates and contacts, the stages'
-// bookkeeping, the frame loop's own arrays and the QP iterations all reuse
+// nothing outside a few named places of the QP layer: the collision layer
+// (the islands' detectors and the island links'), the islands' lists, the
+// position update's close pairs, critical vertices, iterates and contacts,
+// the stages' bookkeeping, the frame loop's own arrays, the QP iterations
+// and the QP layer's work vectors (views into buffers that only grow,
+// qp::carve) and its quasi-definite LDLᵀ (qp/simplicial_ldlt.h) all reuse
 // storage from frame to frame (issue #17).
 //
-// What may still allocate, and is counted and printed but not asserted: the
-// QP layer's set-up of each QP (in_qp_setup, by name: each QP of a new
-// sparsity pattern is analysed again, Eigen's AMD and analyzePattern
-// allocating inside, and the interior-point method's Eigen vectors and the
-// standard form are resized to each QP's size, which Eigen does by a new
-// allocation; about 3,400 allocations in the 3 frames, docs/qp.md), and the
-// islands' narrow-phase scratch (in_island_scratch): open work of issue #17.
+// What may still allocate, and is counted and printed but not asserted
+// (in_qp_setup, by name; about 1,000 allocations in the 3 frames, where
+// there were 3,761, docs/qp.md "Left to do"): containers whose size is
+// each QP's own, which Eigen reallocates whenever the size changes (the
+// Problem's and the Result's vectors, the column starts of the Problem's
+// sparse matrices and of their copies), and the symbolic analysis of a
+// new sparsity pattern (Eigen's AMD, and CHOLMOD's AMD, analysis and
+// factor for the normal equations).
 //
 // The frames run on one thread (see the test). The frame measured is a repeated one: after warm-up frames the state is
 // saved, a few frames run, the state is restored and the same frames run
@@ -176,42 +180,27 @@ std::string innermost_oba_function(const FunctionTable& table, const Recorded& r
   return "";
 }
 
-// The QP layer's set-up of each QP, named: what sizes storage for one QP
-// (the standard form, the iterate, the Result) or analyses a new sparsity
-// pattern (AMD and the elimination tree inside setup(), the factor's
-// diagonal at the first factorisation after it). The iterations themselves
-// (the solves and their refinement, the residuals, the polish's rounds)
-// must not allocate.
+// What may still allocate, by name (see the header comment). Each QP has
+// sizes of its own: a container of exactly that size (Eigen's vectors, the
+// column starts of its sparse matrices) is reallocated when the size
+// changes, and the fill-reducing order of a new pattern is computed by
+// Eigen's AMD and CHOLMOD, which allocate inside. The iterations themselves
+// (the factorisations, solves and their refinement, the residuals, the
+// polish's rounds) must not allocate.
 bool in_qp_setup(const std::string& demangled_name) {
   static constexpr std::string_view kSetup[] = {
-      "oba::qp::ProblemBuilder::",
-      "oba::qp::build_standard_form(",
-      "oba::qp::(anonymous namespace)::norms(",
-      "oba::qp::InteriorPointSolver::solve(",
-      "oba::qp::InteriorPointSolver::set_warm_start(",
-      "oba::qp::InteriorPointSolver::start_iterate(",
-      "oba::qp::InteriorPointSolver::initialise(",
-      "oba::qp::InteriorPointSolver::primal_infeasibility_certificate(",
-      "oba::qp::KktSystem::setup",  // and setup_quasi_definite
-      "oba::qp::KktSystem::factorize(",
-      "oba::qp::NormalEquations::setup(",
-      "oba::qp::NormalEquations::analyse(",
-      "oba::qp::NormalEquations::factorize(",
-      "oba::qp::Problem::objective(",
-      "oba::qp::(anonymous namespace)::Polisher::polish(",
-      "oba::qp::(anonymous namespace)::Polisher::build_constraints(",
+      "oba::qp::ProblemBuilder::build(",  // the Problem's vectors
+      "oba::qp::ProblemBuilder::assemble(",  // the Problem's sparse matrices
+      "oba::qp::build_standard_form(",  // the copies of P and A
+      "oba::qp::InteriorPointSolver::solve(",  // the Result's vectors
+      "oba::qp::(anonymous namespace)::Polisher::polish(",  // the Result's vectors
+      "oba::qp::(anonymous namespace)::Polisher::build_constraints(",  // the matrix of constraints
+      "oba::qp::KktSystem::setup_quasi_definite(",  // Eigen's AMD
+      "oba::qp::NormalEquations::analyse(",  // CHOLMOD's AMD, analysis and factor
+      "oba::qp::NormalEquations::factorize(",  // CHOLMOD's first factorisation of a new factor
   };
   return std::any_of(std::begin(kSetup), std::end(kSetup),
                      [&](std::string_view s) { return demangled_name.starts_with(s); });
-}
-
-// Each island's worker has its own narrow-phase scratch, and the islands'
-// lists grow with them: a worker that meets a larger island than before
-// grows its scratch (tens of allocations a frame in Cubejam). One
-// detector's steady state is asserted by tests/collision/allocation_test.cpp.
-bool in_island_scratch(const std::string& mangled) {
-  return mangled.starts_with("_ZN3oba9collision") || mangled.starts_with("_ZNK3oba9collision") ||
-         mangled.find("collect_islands") != std::string::npos;
 }
 
 std::string demangled(const std::string& mangled) {
@@ -291,11 +280,11 @@ TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpSetUp) {
   for (long k = 0; k < std::min(total, kMaxRecorded); ++k) {
     const std::string f = innermost_oba_function(table, recorded[static_cast<size_t>(k)]);
     const std::string name = f.empty() ? "(no oba function)" : demangled(f);
-    (in_qp_setup(name) || in_island_scratch(f) ? qp : outside)[name] += 1;
+    (in_qp_setup(name) ? qp : outside)[name] += 1;
   }
   long qp_total = 0;
   for (const auto& [f, n] : qp) qp_total += n;
-  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP set-up and the islands' scratch\n", kMeasured,
+  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP set-up\n", kMeasured,
               kWarmUp, total, qp_total);
   for (const auto& [f, n] : qp) std::printf("  %6ld  %s\n", n, f.c_str());
   std::string report;

@@ -65,11 +65,24 @@ TEST(BodyGroups, IslandsFollowTheBodiesNotTheLinkOrder) {
   std::vector<char> member(w.bodies.size(), 1);
   member[0] = 0;  // the floor
   std::vector<Island> islands;
-  collect_islands(w, groups, member, islands);
+  IslandScratch scratch;
+  collect_islands(w, groups, member, islands, scratch);
   ASSERT_EQ(islands.size(), 3u);
   EXPECT_EQ(islands[0].bodies, (std::vector<int>{1, 4}));
   EXPECT_EQ(islands[1].bodies, (std::vector<int>{2, 5}));
   EXPECT_EQ(islands[2].bodies, (std::vector<int>{3}));
+
+  // Fewer islands, then more again: the islands set aside and taken back
+  // hold only their new bodies.
+  groups.link(3, 1);
+  groups.link(2, 1);
+  collect_islands(w, groups, member, islands, scratch);
+  ASSERT_EQ(islands.size(), 1u);
+  EXPECT_EQ(islands[0].bodies, (std::vector<int>{1, 2, 3, 4, 5}));
+  groups.reset(w.bodies.size());
+  collect_islands(w, groups, member, islands, scratch);
+  ASSERT_EQ(islands.size(), 5u);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(islands[static_cast<size_t>(k)].bodies, (std::vector<int>{k + 1}));
 }
 
 TEST(Islands, TwoPilesFarApartMoveBitForBitAsEachAlone) {

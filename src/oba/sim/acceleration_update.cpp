@@ -240,11 +240,11 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
     std::swap(solved_result, result);
     for (size_t i = 0; i < contacts.size(); ++i) contact_accel_[i] = solved_result.x.segment<3>(contact_var_[i]);
     // Classify each cone: tip (all rows tight), interior (all slack), or
-    // side, whose tip (24) moves under a(q).
+    // side, whose tip (24) moves under a(q) and whose rows are rewritten for
+    // the next solve (unused if the iteration stops here: the problem is
+    // built anew by the next call).
     int side_cases = 0;
     bool moved = false;  // a tip moved by more than the stopping rule lets pass
-    moves_.assign(contacts.size(), Vec3::Zero());
-    side_.assign(contacts.size(), 0);
     for (size_t i = 0; i < contacts.size(); ++i) {
       if (friction_[i] <= 0.0) continue;
       const collision::Contact& c = contacts[i];
@@ -255,21 +255,15 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
         const Vec3 side = acceleration_cone_side(c, friction_[i], h);
         if (side.dot(d) <= tol) ++tight;
       }
-      if (tight > 0 && tight < 8) {
-        ++side_cases;
-        side_[i] = 1;
-        moves_[i] = contact_accel_[i] - c.n.dot(contact_accel_[i]) * c.n - tips_[i];  // (24)
-        if (moves_[i].norm() > std::max(tol, visible_move_[i])) moved = true;
-      }
+      if (tight == 0 || tight == 8) continue;
+      ++side_cases;
+      const Vec3 move = contact_accel_[i] - c.n.dot(contact_accel_[i]) * c.n - tips_[i];  // (24)
+      if (move.norm() > std::max(tol, visible_move_[i])) moved = true;
+      tips_[i] += move;
+      for (int h = 0; h < 8; ++h) problem_.l[cone_row_[i] + h] = acceleration_cone_side(c, friction_[i], h).dot(tips_[i]);
     }
     stats.side_cases = side_cases;
     if (side_cases == 0 || !moved) break;
-    for (size_t i = 0; i < contacts.size(); ++i) {
-      if (!side_[i]) continue;
-      tips_[i] += moves_[i];
-      for (int h = 0; h < 8; ++h)
-        problem_.l[cone_row_[i] + h] = acceleration_cone_side(contacts[i], friction_[i], h).dot(tips_[i]);
-    }
   }
   if (solved && remembers) memory_.remember(world, contacts, blocks_, solved_result);
   if (solved) {

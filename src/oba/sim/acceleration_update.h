@@ -20,10 +20,15 @@
 // again, at most `acceleration_iterations` times (20 by default; the paper
 // used 3), until no side case is left or no tip moved by what one frame can
 // show (overlap tolerance × diameter / Δt²). The QP is built once per call: re-solves
-// rewrite the moved cones' row bounds and start from the previous solution's
-// active set (qp::polish_guess), then its interior point. The first solve
-// of a frame starts from the last frame's solution, carried per contact
-// (contact_warm_start.h).
+// rewrite the moved cones' row bounds and warm-start the interior point from
+// the previous solution. The first solve of a frame tries the last frame's
+// solution, carried per contact (contact_warm_start.h), as a guess
+// (qp::polish_guess).
+//
+// The QP goes through the general KKT path (stage_qp_settings), a(q) a
+// variable of its own: substituting (21) into the cone rows and solving the
+// body-only QP by its normal equations measured slower
+// (docs/contact-response.md).
 //
 // α is the angular acceleration due to contact torques, τ = I α: the
 // torque-free part of the rotation (the tumbling of an asymmetric body) is
@@ -93,8 +98,6 @@ class AccelerationUpdate {
   std::vector<Vec3> tips_;         // â(q) per contact
   std::vector<double> friction_;   // μ per contact
   std::vector<double> visible_move_;  // per contact, the least tip move the iteration goes on for
-  std::vector<Vec3> moves_;  // (24)'s tip move per contact in this solve, 0 off the side
-  std::vector<char> side_;   // per contact, a side case in this solve
   std::vector<int> contact_var_;   // first variable of a(q) per contact
   std::vector<int> cone_row_;      // first of the 8 cone rows per contact, -1 if frictionless
   std::vector<ContactBlock> blocks_;  // a(q) and its rows (21), cone per contact

@@ -35,10 +35,19 @@ struct Island {
   std::vector<Joint> joints;  // the world's joints of these bodies, in the world's order
 };
 
+// What collect_islands keeps from call to call, so that it allocates
+// nothing once it has met the most bodies and islands: the island of each
+// root, and the islands of earlier calls beyond the present count, with
+// their lists' storage.
+struct IslandScratch {
+  std::vector<int> island_of;
+  std::vector<Island> spare;
+};
+
 // The groups of `groups` that hold a body flagged in `member` (one flag per
 // body), as islands of those bodies: ordered by their first body, so the
 // numbering follows the bodies, not how the forest was linked.
 void collect_islands(const World& world, BodyGroups& groups, std::span<const char> member,
-                     std::vector<Island>& out);
+                     std::vector<Island>& out, IslandScratch& scratch);
 
 }  // namespace oba

@@ -34,6 +34,11 @@
 // The first QP of a frame is first tried from the last frame's solution,
 // carried per contact (contact_warm_start.h): at rest the same contacts
 // stop with v⁺ = 0 frame after frame.
+//
+// The QP keeps the paper's variables: eliminating v⁺, the velocities (a QP
+// over the impulses with the Delassus matrix as Hessian), or the cone's rows
+// (its edges as variables) made it no cheaper for the interior-point method
+// (docs/contact-response.md has the measurements).
 #pragma once
 
 #include <memory>

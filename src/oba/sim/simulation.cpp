@@ -88,7 +88,7 @@ void Simulation::reset_caches() {
     for (std::unique_ptr<Worker>& w : *list) w->forget();
   }
   retroactive_.reset();
-  links_ = collision::CollisionDetector();
+  links_.forget_caches();  // its storage stays
   // The islands of the next frame link by the contacts of the world as it
   // stands, and every island starts awake: a checkpoint saves neither.
   contacts_ = position_.find_current_contacts(world_);
@@ -311,7 +311,7 @@ void Simulation::build_islands() {
     calm_[i] = 0;
   }
   wake_linked_groups();
-  collect_islands(world_, groups_, awake_, islands_);
+  collect_islands(world_, groups_, awake_, islands_, island_scratch_);
   owner_.assign(n, kCannotMove);
   for (size_t i = 0; i < n; ++i) {
     if (world_.bodies[i].is_dynamic()) owner_[i] = kAsleep;
@@ -353,14 +353,14 @@ void Simulation::assign_workers() {
     if (spare_[s]->island_first >= 0) spare_by_first_[static_cast<size_t>(spare_[s]->island_first)] = static_cast<int>(s);
   }
   for (size_t k = 0; k < islands_.size(); ++k) {
-    const int s = spare_by_first_[static_cast<size_t>(islands_[k].bodies.front())];
-    if (s >= 0) workers_[k] = std::move(spare_[static_cast<size_t>(s)]);
+    int& s = spare_by_first_[static_cast<size_t>(islands_[k].bodies.front())];
+    if (s < 0) continue;
+    workers_[k] = std::move(spare_[static_cast<size_t>(s)]);
+    s = -1;
   }
+  // The map is all −1 again for the next frame.
   for (const std::unique_ptr<Worker>& w : spare_) {
     if (w != nullptr && w->island_first >= 0) spare_by_first_[static_cast<size_t>(w->island_first)] = -1;
-  }
-  for (size_t k = 0; k < islands_.size(); ++k) {
-    if (workers_[k] != nullptr) spare_by_first_[static_cast<size_t>(workers_[k]->island_first)] = -1;
   }
   std::erase(spare_, nullptr);
   for (std::unique_ptr<Worker>& w : workers_) {
@@ -424,7 +424,7 @@ const std::vector<int>& Simulation::merge_islands() {
   before = owner_;
   island_sizes_before_merge_.resize(islands_.size());
   for (size_t k = 0; k < islands_.size(); ++k) island_sizes_before_merge_[k] = islands_[k].bodies.size();
-  collect_islands(world_, groups_, awake_, islands_);
+  collect_islands(world_, groups_, awake_, islands_, island_scratch_);
   workers_before_merge_.swap(workers_);
   workers_.clear();
   workers_.resize(islands_.size());

@@ -143,6 +143,7 @@ class Simulation {
   std::unique_ptr<Pool> pool_;
   std::vector<std::unique_ptr<Worker>> workers_, spare_;  // workers_[k] solves islands_[k]
   std::vector<Island> islands_;
+  IslandScratch island_scratch_;
   BodyGroups groups_;
   collision::CollisionDetector links_;  // the island links and merges (its own caches)
   std::vector<char> awake_;             // per body: dynamic and not asleep

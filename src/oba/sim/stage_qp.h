@@ -41,7 +41,9 @@ inline qp::Settings stage_qp_settings() {
 // equations are small and sparse, and factoring them (qp/normal_equations.h)
 // costs about two thirds of the whole KKT matrix's LDLᵀ (docs/qp.md). The
 // response stages keep the general path: their momentum and joint rows are
-// equalities through every contact of a body, whose cliques would fill N.
+// equalities through every contact of a body, whose cliques would fill N;
+// the acceleration QP with (21) substituted, whose N is small, measured
+// slower all the same (docs/contact-response.md).
 inline qp::Settings position_qp_settings() {
   qp::Settings s = stage_qp_settings();
   s.linear_system = qp::LinearSystem::NormalEquations;
