@@ -114,19 +114,66 @@ TEST(Settling, FrictionlessSphereInABowlKeepsSliding) {
   w.bodies.push_back(s);
   const int sphere = static_cast<int>(w.bodies.size()) - 1;
   Simulation sim(w);
+  const Body& ball = w.bodies[sphere];
+  auto energy = [&] { return ball.kinetic_energy() - ball.mass * w.settings.gravity.dot(ball.x); };
+  // The gap between the sphere and the slab it is not on: only there, at
+  // the trough's kink, does the plastic impact take energy.
+  auto far_gap = [&] {
+    const double side = ball.x.x() > 0 ? -1.0 : 1.0;
+    const Vec3 n = Quat(Eigen::AngleAxisd(-side * tilt, Vec3::UnitY())) * Vec3::UnitZ();
+    return n.dot(ball.x - Vec3(side * 2.8, 0, 0)) - 0.3;
+  };
   double max_speed = 0.0;
   int crossings = 0;
-  double last_x = w.bodies[sphere].x.x();
+  double last_x = ball.x.x(), last_energy = energy(), last_gap = far_gap();
   for (int f = 1; f <= 240; ++f) {
     sim.step();
     expect_no_overlap(w, f);
-    max_speed = std::max(max_speed, w.bodies[sphere].velocity().norm());
-    if ((last_x > 0) != (w.bodies[sphere].x.x() > 0)) ++crossings;
-    last_x = w.bodies[sphere].x.x();
+    max_speed = std::max(max_speed, ball.velocity().norm());
+    if ((last_x > 0) != (ball.x.x() > 0)) ++crossings;
+    const double gap = far_gap();
+    // Sliding on one slab, frictionless: no energy lost (nor gained).
+    if ((last_x > 0) == (ball.x.x() > 0) && std::min(gap, last_gap) > w.settings.solver.contact_tolerance) {
+      EXPECT_NEAR(energy(), last_energy, 1e-9 * std::abs(last_energy)) << "frame " << f;
+    }
+    EXPECT_LE(energy(), last_energy + 1e-9 * std::abs(last_energy)) << "frame " << f;
+    last_x = ball.x.x();
+    last_energy = energy();
+    last_gap = gap;
   }
-  EXPECT_GT(crossings, 2);  // it slides back and forth through the bottom
-  EXPECT_GT(w.bodies[sphere].velocity().norm() + std::abs(w.bodies[sphere].x.x()), 0.1);  // not at rest
+  EXPECT_GT(crossings, 5);  // it slides back and forth through the bottom
   EXPECT_GT(max_speed, 1.0);
+}
+
+// A jack (three crossed bars) balanced on the ends of two bars, a pose taken
+// from a run of the paper's Jacks at a contact tolerance of 1 mm, where it
+// see-sawed: the acceleration update saw it stand on one bar end alone,
+// tipped it onto the other, and so on every frame (alone on the floor at
+// 1 mm it still does: two contacts a frame, never asleep). The response
+// stages must see both feet: four contacts every frame, no motion, asleep
+// as soon as sleeping allows (docs/contact-response.md).
+TEST(Settling, JackOnTwoBarEndsIsBracedByBothAndSleeps) {
+  World w = test::empty_world();
+  add_static(w, Vec3(4, 4, 0.5), Vec3(0, 0, -0.5));
+  std::vector<ConvexPart> bars;
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 half = Vec3::Constant(0.1);
+    half[axis] = 0.5;
+    bars.push_back(ConvexPart::make_polyhedron(ConvexPolyhedron::box(half)));
+  }
+  const int jack = test::add_body(w, Shape::build(std::move(bars)).value(), Vec3(0, 0, 0.4253346236460273),
+                                  Quat(-0.30436673096317934, 0.7324760699119398, 0.5620148518518239,
+                                       -0.2344760251861996).normalized());
+  Simulation sim(w);
+  const Vec3 start = w.bodies[jack].x;
+  int asleep_from = -1;
+  for (int f = 1; f <= 60; ++f) {
+    const FrameStats s = sim.step();
+    ASSERT_EQ(s.contacts, 4) << "frame " << f;
+    EXPECT_LT((w.bodies[jack].x - start).norm(), 1e-4) << "frame " << f;
+    if (s.awake_bodies == 0 && asleep_from < 0) asleep_from = f;
+  }
+  EXPECT_EQ(asleep_from, w.settings.solver.sleep.frames);
 }
 
 }  // namespace

@@ -52,8 +52,11 @@ struct SolverSettings {
   double rotation_bound = 0.1;
   // Overlap allowed after the position update, relative to the smaller diameter.
   double overlap_tolerance = 1e-6;
-  // Contact features lie "on" the separating plane within this distance (m).
-  double contact_tolerance = 1e-3;
+  // Contact features lie "on" the separating plane within this distance (m):
+  // a body resting on two feet must see both, or the acceleration update
+  // tips it onto the one it misses and it see-saws from frame to frame
+  // (docs/contact-response.md, "Decision: a 5 mm contact tolerance").
+  double contact_tolerance = 5e-3;
   // The position loop stops when the objective improves by less than this
   // fraction; it gives up after `max_position_iterations` QPs.
   double improvement_tolerance = 1e-6;
@@ -64,10 +67,9 @@ struct SolverSettings {
   // rule, with 1 m/s).
   double restitution_threshold = 1.0;
   // Most solves of the acceleration update's cone iteration (section 3.2.2).
-  // The paper stops at 3; oba stops earlier when no side case is left, and
-  // allows 20: with 3 a stack of cubes in a shaft never comes to rest, with 10
-  // its top two cubes still rock
-  // (docs/contact-response.md).
+  // The paper stops at 3; oba allows 20, so that a sliding contact is not
+  // left on the side of its cone, and stops earlier when no side case is
+  // left or no tip moves by what a frame can show (docs/contact-response.md).
   int acceleration_iterations = 20;
   // The hybrid with retroactive detection (section 3.5): a pair of bodies is
   // resolved by retroactive detection for its first c_max collisions within
