@@ -38,6 +38,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# AMD, for its amd_2 on storage of our own (qp/amd_ordering.h).
+find_library(AMD_LIBRARY amd REQUIRED)
 find_package(Threads REQUIRED)
 
 # The libraries go into the Python extension module, a shared object.

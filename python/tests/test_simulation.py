@@ -128,7 +128,7 @@ def test_state_hash_is_the_stats_column_and_the_commands():
     sim = oba.Simulation(stack())
     start = sim.state_hash()
     stats = sim.step(30)
-    assert sim.state_hash() == int(stats["state_hash"]) == 4543499116940464 != start
+    assert sim.state_hash() == int(stats["state_hash"]) == 1657336935141425 != start
     assert sim.state_hash() == int(sim.stats_history["state_hash"][-1])
     sim.reset()
     assert sim.state_hash() == start

@@ -11,10 +11,12 @@ oba_add_test(qp_test
     normal_equations_test.cpp
     supernodal_cholesky_test.cpp
     simplicial_ldlt_test.cpp
+    amd_ordering_test.cpp
     isolated_solver_test.cpp
     synthetic_position_update.cpp
   LIBS oba_qp)
-# supernodal_cholesky_test builds CHOLMOD's view of its matrices.
+# supernodal_cholesky_test builds CHOLMOD's view of its matrices, and
+# amd_ordering_test compares with cholmod_amd.
 target_include_directories(qp_test PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(qp_test PRIVATE ${CHOLMOD_LIBRARY})
 

@@ -4,17 +4,17 @@
 // position update's close pairs, critical vertices, iterates and contacts,
 // the stages' bookkeeping, the frame loop's own arrays, the QP iterations
 // and the QP layer's work vectors (views into buffers that only grow,
-// qp::carve) and its quasi-definite LDLᵀ (qp/simplicial_ldlt.h) all reuse
-// storage from frame to frame (issue #17).
+// qp::carve), its fill-reducing order (qp/amd_ordering.h) and its
+// simplicial LDLᵀ of K and of the normal equations (qp/simplicial_ldlt.h),
+// a new sparsity pattern's analysis included, all reuse storage from frame
+// to frame (issue #17).
 //
 // What may still allocate, and is counted and printed but not asserted
-// (in_qp_setup, by name; about 1,000 allocations in the 3 frames, where
-// there were 3,761, docs/qp.md "Left to do"): containers whose size is
-// each QP's own, which Eigen reallocates whenever the size changes (the
-// Problem's and the Result's vectors, the column starts of the Problem's
-// sparse matrices and of their copies), and the symbolic analysis of a
-// new sparsity pattern (Eigen's AMD, and CHOLMOD's AMD, analysis and
-// factor for the normal equations).
+// (in_qp_setup, by name; 241 allocations in the 3 frames, where there were
+// 3,761, docs/qp.md "Left to do"): containers whose size is each QP's own,
+// which Eigen reallocates whenever the size changes (the Problem's and the
+// Result's vectors, the column starts of the Problem's sparse matrices and
+// of their copies).
 //
 // The frames run on one thread (see the test). The frame measured is a repeated one: after warm-up frames the state is
 // saved, a few frames run, the state is restored and the same frames run
@@ -195,9 +195,6 @@ bool in_qp_setup(const std::string& demangled_name) {
       "oba::qp::InteriorPointSolver::solve(",  // the Result's vectors
       "oba::qp::(anonymous namespace)::Polisher::polish(",  // the Result's vectors
       "oba::qp::(anonymous namespace)::Polisher::build_constraints(",  // the matrix of constraints
-      "oba::qp::KktSystem::setup_quasi_definite(",  // Eigen's AMD
-      "oba::qp::NormalEquations::analyse(",  // CHOLMOD's AMD, analysis and factor
-      "oba::qp::NormalEquations::factorize(",  // CHOLMOD's first factorisation of a new factor
   };
   return std::any_of(std::begin(kSetup), std::end(kSetup),
                      [&](std::string_view s) { return demangled_name.starts_with(s); });

@@ -9,11 +9,12 @@ add_library(oba_qp STATIC
   row_compressed.cpp
   simplicial_ldlt.cpp
   kkt_system.cpp
+  amd_ordering.cpp
   normal_equations.cpp
   supernodal_cholesky.cpp
   interior_point_solver.cpp
   isolated_solver.cpp
   qps.cpp
   polish.cpp)
-target_link_libraries(oba_qp PUBLIC oba_options PRIVATE PkgConfig::CLP ${CHOLMOD_LIBRARY})
+target_link_libraries(oba_qp PUBLIC oba_options PRIVATE PkgConfig::CLP ${CHOLMOD_LIBRARY} ${AMD_LIBRARY})
 target_include_directories(oba_qp PRIVATE ${CHOLMOD_INCLUDE_DIR})

@@ -1,9 +1,8 @@
 #include "oba/qp/kkt_system.h"
 
-#include <Eigen/OrderingMethods>
-
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <utility>
 
 namespace oba::qp {
@@ -105,11 +104,10 @@ void KktSystem::setup_quasi_definite(const SparseMatrix& P, const SparseMatrix& 
     // Fill-reducing order of the quasi-definite matrix, applied here once
     // so that factorize() works on a matrix already in order and the index
     // maps stay valid.
-    Eigen::AMDOrdering<int> amd;
-    amd(SparseView(size, size, pos, outer, inner, value).selfadjointView<Eigen::Upper>(), amd_order_);
-    order_.assign(amd_order_.indices().data(), amd_order_.indices().data() + size);
+    amd_.compute(size, {outer, static_cast<std::size_t>(size) + 1}, {inner, static_cast<std::size_t>(pos)});
+    const std::span<const int> order = amd_.order();
     position_.resize(static_cast<std::size_t>(size));
-    for (int c = 0; c < size; ++c) position_[static_cast<std::size_t>(order_[static_cast<std::size_t>(c)])] = c;
+    for (int c = 0; c < size; ++c) position_[static_cast<std::size_t>(order[static_cast<std::size_t>(c)])] = c;
     permute();
     ldlt_.analyse(kkt());
     ++analyses_;

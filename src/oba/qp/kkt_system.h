@@ -24,6 +24,7 @@
 // unregularised K is the same.
 #pragma once
 
+#include "oba/qp/amd_ordering.h"
 #include "oba/qp/normal_equations.h"
 #include "oba/qp/problem.h"
 #include "oba/qp/solver.h"
@@ -89,8 +90,7 @@ class KktSystem {
   std::vector<int> diag_position_;   // place of K(k,k) in kkt_'s values, k in original order
   Eigen::VectorXd base_diagonal_;    // diagonal of [P 0; 0 0]
   Eigen::VectorXd dx_, e_;           // current diagonals (heads), for refinement
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd_order_;
-  std::vector<int> order_;     // row c of the permuted K is row order_[c] of K
+  AmdOrdering amd_;            // row c of the permuted K is row amd_.order()[c] of K
   std::vector<int> position_;  // and row c of K is row position_[c] of the permuted K
   SimplicialLdlt ldlt_;
   bool factored_ = false;  // the last factorize() succeeded

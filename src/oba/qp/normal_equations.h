@@ -3,9 +3,9 @@
 //
 //   N = P + Dx + ρI + Aᵀ W A,   W = (E + δI)⁻¹   (n square, positive definite)
 //
-// which CHOLMOD's simplicial LLᵀ factors, or, where the factor's columns
-// are long (a large 3-D pile), the supernodal LLᵀ of supernodal_cholesky.h
-// on Eigen's dense kernels. A position QP couples bodies only
+// which oba's simplicial LDLᵀ (simplicial_ldlt.h) factors, or, where the
+// factor's columns are long (a large 3-D pile), the supernodal LLᵀ of
+// supernodal_cholesky.h on Eigen's dense kernels. A position QP couples bodies only
 // through its pairs (a row holds one body's variables and one pair's plane
 // variables), so N is the body-block matrix of the contact graph plus a
 // 3×3 block per pair, and the fill-reducing order (AMD) eliminates the pair
@@ -14,26 +14,32 @@
 // long row or an equality through every contact of a body, which is why
 // the general path (KktSystem's quasi-definite LDLᵀ) stays the default.
 //
-// The pattern of N, its AMD order (N is stored already permuted, so that
-// CHOLMOD factors it in place), the place of each product a_rc·a_rj among
-// N's values and the symbolic analysis are kept while P's and A's patterns
-// hold; an iteration only scatters W into N and refactors numerically.
+// The pattern of N, its AMD order (amd_ordering.h, the order cholmod_amd
+// gives; N is stored already permuted, so that it is factored in place),
+// the place of each product a_rc·a_rj among N's values and the symbolic
+// analysis are kept while P's and A's patterns hold; an iteration only
+// scatters W into N and refactors numerically. Every array only grows:
+// once the object has met the largest system, a new pattern on the
+// simplicial path allocates nothing (the supernodal path's analysis is
+// CHOLMOD's, which allocates).
 //
-// One object per thread: CHOLMOD's workspace lives in the object. A failed
-// allocation inside CHOLMOD throws std::bad_alloc.
+// One object per thread: CHOLMOD's workspace for the supernodal analysis
+// lives in the object. A failed allocation inside CHOLMOD throws
+// std::bad_alloc.
 #pragma once
 
+#include "oba/qp/amd_ordering.h"
 #include "oba/qp/problem.h"
 #include "oba/qp/solver.h"
 #include "oba/qp/row_compressed.h"
+#include "oba/qp/simplicial_ldlt.h"
 #include "oba/qp/supernodal_cholesky.h"
 
 #include <vector>
 
+#include <utility>
+
 struct cholmod_common_struct;
-struct cholmod_sparse_struct;
-struct cholmod_factor_struct;
-struct cholmod_dense_struct;
 
 namespace oba::qp {
 
@@ -62,31 +68,36 @@ class NormalEquations {
 
  private:
   void analyse(const SparseMatrix& P);
-  // z ← N⁻¹ z on the simplicial factor (z in N's order).
-  void solve_simplicial(double* z) const;
-  void release();
+  SparseView matrix() const;
 
   const SparseMatrix* P_ = nullptr;
   const SparseMatrix* A_ = nullptr;
   int n_ = 0, m_ = 0;
+  bool analysed_ = false;  // an analysis is kept
   cholmod_common_struct* common_;
-  cholmod_sparse_struct* matrix_ = nullptr;  // upper triangle of N, CHOLMOD's storage
-  cholmod_factor_struct* factor_ = nullptr;  // the simplicial factor, or null
-  bool supernodal_ = false;                   // factored by supernodal_factor_ instead
+  // The upper triangle of N, permuted (compressed columns, sorted rows).
+  std::vector<int> outer_, inner_;
+  std::vector<double> values_;
+  SimplicialLdlt ldlt_;
+  bool supernodal_ = false;  // factored by supernodal_factor_ instead
   SupernodalCholesky supernodal_factor_;
-  cholmod_dense_struct* rhs_ = nullptr;  // the solves' vector, in N's order
   RowCompressed a_rows_;  // Aᵀ: column r is row r of A
-  std::vector<int> order_;           // N is stored as N(order_, order_) (AMD)
+  AmdOrdering amd_;       // N is stored as N(order, order), order = amd_.order()
   // N's values = P's entries + diagonal + Σ w_r · a_rc a_rj, each scattered to its place.
   std::vector<int> p_place_;         // place of each stored entry of P
   std::vector<int> diag_place_;      // place of N(j, j)
   std::vector<int> product_place_;   // place of each product a_rc · a_rj
   std::vector<int> product_row_;     // its row r
   std::vector<double> product_;      // its value
-  // W's diagonal and the solves' products: views into storage_, which grows
-  // to the largest system met (carve, solver.h).
+  // analyse()'s scratch: N's pattern unpermuted, a mark per row, the
+  // inverse of the order, the permuted columns' next free places, the
+  // unpermuted entry of each permuted one and its place, a column sorted.
+  std::vector<int> pattern_outer_, pattern_inner_, mark_, position_, fill_, owner_, place_;
+  std::vector<std::pair<int, int>> column_;
+  // W's diagonal, the solves' products and right side in N's order: views
+  // into storage_, which grows to the largest system met (carve, solver.h).
   Eigen::VectorXd storage_;
-  VectorView w_{nullptr, 0}, ax_{nullptr, 0}, x_{nullptr, 0};
+  VectorView w_{nullptr, 0}, ax_{nullptr, 0}, x_{nullptr, 0}, z_{nullptr, 0};
 };
 
 }  // namespace oba::qp

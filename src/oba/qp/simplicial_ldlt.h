@@ -1,5 +1,6 @@
 // The sparse LDLᵀ factorisation of a symmetric matrix already in its
-// elimination order (KktSystem's quasi-definite K, permuted by AMD), with
+// elimination order (KktSystem's quasi-definite K and NormalEquations'
+// positive definite N, each permuted by AMD), with
 // its storage kept from one pattern to the next: every array only grows,
 // so that once it has met the largest system, analysing a new pattern and
 // factoring allocate nothing (Eigen's SimplicialLDLT allocates at each
@@ -36,6 +37,9 @@ class SimplicialLdlt {
   /// D of the last factorisation (its first `size()` entries are valid).
   const std::vector<double>& diagonal() const { return d_; }
   int size() const { return n_; }
+
+  /// Entries of column j of L below the diagonal (after analyse()).
+  int column_entries(int j) const { return lp_[static_cast<std::size_t>(j) + 1] - lp_[static_cast<std::size_t>(j)]; }
 
  private:
   int n_ = 0;
