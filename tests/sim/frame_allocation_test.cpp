@@ -183,10 +183,9 @@ std::string innermost_oba_function(const FunctionTable& table, const Recorded& r
 // What may still allocate, by name (see the header comment). Each QP has
 // sizes of its own: a container of exactly that size (Eigen's vectors, the
 // column starts of its sparse matrices) is reallocated when the size
-// changes, and the fill-reducing order of a new pattern is computed by
-// Eigen's AMD and CHOLMOD, which allocate inside. The iterations themselves
-// (the factorisations, solves and their refinement, the residuals, the
-// polish's rounds) must not allocate.
+// changes. The fill-reducing order and symbolic analysis of a new pattern
+// and the iterations themselves (the factorisations, solves and their
+// refinement, the residuals, the polish's rounds) must not allocate.
 bool in_qp_setup(const std::string& demangled_name) {
   static constexpr std::string_view kSetup[] = {
       "oba::qp::ProblemBuilder::build(",  // the Problem's vectors

@@ -12,9 +12,9 @@
 // of refinement steps.
 //
 // Following OSQP's kkt.h, the matrix is assembled once per sparsity pattern,
-// in the fill-reducing (AMD) order, with an index map from each diagonal entry
-// to its place in the permuted storage; an iteration only rewrites those
-// values and refactors numerically. The symbolic analysis is kept across
+// in the fill-reducing order (AMD, amd_ordering.h), with an index map from
+// each diagonal entry to its place in the permuted storage; an iteration
+// only rewrites those values and refactors numerically. The symbolic analysis is kept across
 // solves whose P and A have the same pattern (the simulation re-solves with
 // the same close pairs), so re-solving pays only the numeric work.
 //

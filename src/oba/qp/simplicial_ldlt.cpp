@@ -31,14 +31,17 @@ void SimplicialLdlt::analyse(const SparseView& a) {
   }
   lp_[0] = 0;
   for (int k = 0; k < n_; ++k) lp_[at(k) + 1] = lp_[at(k)] + count_[at(k)];
-  li_.resize(at(lp_[at(n_)]));
-  lx_.resize(at(lp_[at(n_)]));
   d_.resize(at(n_));
   y_.resize(at(n_));
   pattern_.resize(at(n_));
 }
 
 bool SimplicialLdlt::factorize(const SparseView& a) {
+  // L's entries are sized here rather than by analyse(): a caller that
+  // wants only the column counts (NormalEquations, choosing its supernodal
+  // factorisation) does not grow them.
+  li_.resize(at(lp_[at(n_)]));
+  lx_.resize(at(lp_[at(n_)]));
   for (int k = 0; k < n_; ++k) {
     // The pattern of row k, in topological order: each entry's path up the
     // tree to a row already visited, pushed so that a row comes before its

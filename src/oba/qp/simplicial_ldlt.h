@@ -25,7 +25,8 @@ namespace oba::qp {
 
 class SimplicialLdlt {
  public:
-  /// The elimination tree and column counts of the upper triangle `a`.
+  /// The elimination tree and column counts of the upper triangle `a`
+  /// (the storage of L itself is grown by the first factorize()).
   void analyse(const SparseView& a);
 
   /// Factors `a` (the analysed pattern). Returns false at a zero pivot.
