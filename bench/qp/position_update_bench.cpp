@@ -4,9 +4,9 @@
 // 1000 spheres with about 1700 close pairs (1 critical vertex per body and
 // pair); then the growth of solve time with the number of constraints m.
 //
-// Each benchmark re-solves the same problem; the oba solver object is kept, as
-// the simulation keeps it, so its symbolic analysis is re-used after the first
-// iteration. Counters: m (rows), iterations per solve. Last, the cost of
+// Each benchmark re-solves the same problem; the oba solver object and the
+// Result are kept, as the simulation keeps them, so its symbolic analysis is
+// re-used after the first iteration and the Result's storage throughout. Counters: m (rows), iterations per solve. Last, the cost of
 // running a backend in a child process (qp/isolated_solver.h), as the
 // stages' Clp fallback does.
 #include "oba/qp/clp_solver.h"
@@ -37,8 +37,9 @@ void solve_with(benchmark::State& state, oba::qp::Solver& solver, const Syntheti
   const oba::qp::Problem problem = oba::qp::testing::make_position_update_qp(options).problem;
   int iterations = 0;
   bool optimal = true;
+  oba::qp::Result r;
   for (auto _ : state) {
-    const oba::qp::Result r = solver.solve(problem);
+    solver.solve(problem, r);
     iterations = r.iterations;
     optimal = optimal && r.status == oba::qp::Status::Optimal;
     benchmark::DoNotOptimize(r.objective);

@@ -45,7 +45,7 @@ struct Timed {
 Timed run(oba::qp::Solver& solver, const oba::qp::Problem& problem) {
   const double start = cpu_seconds();
   Timed t;
-  t.result = oba::solve_polished(solver, problem);
+  oba::solve_polished(solver, problem, t.result);
   t.seconds = cpu_seconds() - start;
   return t;
 }

@@ -1,6 +1,7 @@
 # QP layer tests. The synthetic position-update generator is shared with bench/qp.
 oba_add_test(qp_test
   SOURCES
+    storage_test.cpp
     problem_builder_test.cpp
     qps_test.cpp
     backends_test.cpp

@@ -22,7 +22,7 @@ namespace {
 // The upper triangle of a random n×n symmetric pattern: the diagonal, about
 // `per_column` random couplings a column, and `dense` rows coupled to
 // every other one.
-SparseMatrix random_upper_pattern(std::mt19937& rng, int n, int per_column, int dense) {
+EigenSparse random_upper_pattern(std::mt19937& rng, int n, int per_column, int dense) {
   std::uniform_int_distribution<int> index(0, n - 1);
   std::vector<Eigen::Triplet<double>> entries;
   for (int j = 0; j < n; ++j) entries.emplace_back(j, j, 1.0);
@@ -36,13 +36,13 @@ SparseMatrix random_upper_pattern(std::mt19937& rng, int n, int per_column, int 
     for (int j = 0; j < n; ++j)
       if (j != i) entries.emplace_back(std::min(i, j), std::max(i, j), 1.0);
   }
-  SparseMatrix upper(n, n);
+  EigenSparse upper(n, n);
   upper.setFromTriplets(entries.begin(), entries.end(), [](double a, double) { return a; });
   upper.makeCompressed();
   return upper;
 }
 
-std::vector<int> cholmod_order(SparseMatrix& upper) {
+std::vector<int> cholmod_order(EigenSparse& upper) {
   cholmod_common common;
   cholmod_start(&common);
   cholmod_sparse view = upper_triangle_view(upper);
@@ -52,7 +52,7 @@ std::vector<int> cholmod_order(SparseMatrix& upper) {
   return order;
 }
 
-std::vector<int> oba_order(AmdOrdering& amd, const SparseMatrix& upper) {
+std::vector<int> oba_order(AmdOrdering& amd, const EigenSparse& upper) {
   const auto n = static_cast<std::size_t>(upper.cols());
   amd.compute(static_cast<int>(n), {upper.outerIndexPtr(), n + 1},
               {upper.innerIndexPtr(), static_cast<std::size_t>(upper.nonZeros())});
@@ -64,7 +64,7 @@ TEST(AmdOrdering, GivesCholmodAmdsOrder) {
   AmdOrdering amd;
   for (int trial = 0; trial < 40; ++trial) {
     const int n = 1 + trial * 17 % 400;
-    SparseMatrix upper = random_upper_pattern(rng, n, trial % 5, trial % 7 == 3 ? 2 : 0);
+    EigenSparse upper = random_upper_pattern(rng, n, trial % 5, trial % 7 == 3 ? 2 : 0);
     const std::vector<int> order = oba_order(amd, upper);
     EXPECT_EQ(order, cholmod_order(upper)) << "trial " << trial << ", n = " << n;
     std::vector<int> sorted = order;
@@ -75,8 +75,8 @@ TEST(AmdOrdering, GivesCholmodAmdsOrder) {
 
 TEST(AmdOrdering, IgnoresEntriesBelowTheDiagonal) {
   std::mt19937 rng(11);
-  SparseMatrix upper = random_upper_pattern(rng, 60, 3, 0);
-  SparseMatrix full = upper.selfadjointView<Eigen::Upper>();
+  EigenSparse upper = random_upper_pattern(rng, 60, 3, 0);
+  EigenSparse full = upper.selfadjointView<Eigen::Upper>();
   full.makeCompressed();
   AmdOrdering amd;
   EXPECT_EQ(oba_order(amd, full), oba_order(amd, upper));
@@ -84,8 +84,8 @@ TEST(AmdOrdering, IgnoresEntriesBelowTheDiagonal) {
 
 TEST(AmdOrdering, OrdersASmallerPatternInTheStorageOfALargerOne) {
   std::mt19937 rng(3);
-  SparseMatrix large = random_upper_pattern(rng, 300, 4, 1);
-  SparseMatrix small = random_upper_pattern(rng, 120, 3, 0);
+  EigenSparse large = random_upper_pattern(rng, 300, 4, 1);
+  EigenSparse small = random_upper_pattern(rng, 120, 3, 0);
   AmdOrdering amd;
   oba_order(amd, large);
   const int* storage = amd.order().data();

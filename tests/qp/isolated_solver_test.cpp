@@ -26,8 +26,9 @@ class ScriptedSolver final : public Solver {
  public:
   explicit ScriptedSolver(std::function<Result(const Problem&)> behaviour) : behaviour_(std::move(behaviour)) {}
   std::string_view name() const override { return "scripted"; }
-  Result solve(const Problem& problem) override { return behaviour_(problem); }
-  void set_warm_start(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) override {}
+  void solve(const Problem& problem, Result& result) override { result = behaviour_(problem); }
+  void set_warm_start(Eigen::Ref<const Eigen::VectorXd>, Eigen::Ref<const Eigen::VectorXd>,
+                      Eigen::Ref<const Eigen::VectorXd>) override {}
 
  private:
   std::function<Result(const Problem&)> behaviour_;

@@ -27,8 +27,9 @@ TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
     if (curvature[j] != 0.0) p_entries.emplace_back(j, j, curvature[j]);
   p_entries.emplace_back(0, 4, 0.5);
   p_entries.emplace_back(3, 7, 1e-10);
-  SparseMatrix P(n, n);
-  P.setFromTriplets(p_entries.begin(), p_entries.end());
+  EigenSparse p_built(n, n);
+  p_built.setFromTriplets(p_entries.begin(), p_entries.end());
+  const SparseMatrix P = p_built;
   // A: rows of mixed scale that cover the directions without curvature.
   std::vector<Eigen::Triplet<double>> a_entries;
   for (int i = 0; i < m; ++i)
@@ -36,8 +37,9 @@ TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
       if ((i * 3 + j * 5) % 4 != 0) a_entries.emplace_back(i, j, std::cos(1.0 + i * n + j) * std::pow(10.0, (i % 3) - 1));
   a_entries.emplace_back(0, 5, 1.0);
   a_entries.emplace_back(1, 6, -1.0);
-  SparseMatrix A(m, n);
-  A.setFromTriplets(a_entries.begin(), a_entries.end());
+  EigenSparse a_built(m, n);
+  a_built.setFromTriplets(a_entries.begin(), a_entries.end());
+  const SparseMatrix A = a_built;
   // Diagonals as near the optimum: z/s of active bounds huge, of inactive
   // ones tiny; E = s/z tiny on active rows, huge on inactive ones, 0 on an
   // equality.
@@ -86,13 +88,15 @@ TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
 // The symbolic analysis is kept while the form and the patterns hold, and
 // redone when either changes.
 TEST_P(KktSystemForms, KeepsTheAnalysisWhileThePatternHolds) {
-  SparseMatrix P(3, 3), A(2, 3);
-  P.insert(0, 0) = 1.0;
-  P.insert(1, 1) = 2.0;
-  A.insert(0, 0) = 1.0;
-  A.insert(0, 2) = -1.0;
-  A.insert(1, 1) = 3.0;
-  A.insert(1, 2) = 1.0;
+  EigenSparse p_built(3, 3), a_built(2, 3);
+  p_built.insert(0, 0) = 1.0;
+  p_built.insert(1, 1) = 2.0;
+  a_built.insert(0, 0) = 1.0;
+  a_built.insert(0, 2) = -1.0;
+  a_built.insert(1, 1) = 3.0;
+  a_built.insert(1, 2) = 1.0;
+  const SparseMatrix P = p_built;
+  SparseMatrix A = a_built;
   KktSystem kkt;
   kkt.setup(P, A, GetParam());
   A.coeffRef(1, 2) = 4.0;  // new values, same pattern
@@ -108,7 +112,8 @@ TEST_P(KktSystemForms, KeepsTheAnalysisWhileThePatternHolds) {
   EXPECT_NEAR((Eigen::MatrixXd(P).selfadjointView<Eigen::Upper>() * x + dx.cwiseProduct(x) + A.transpose() * y - bx).norm(), 0.0, 1e-14);
   EXPECT_NEAR((A * x - e.cwiseProduct(y) - by).norm(), 0.0, 1e-14);
 
-  A.insert(0, 1) = 1.0;  // a new pattern
+  a_built.insert(0, 1) = 1.0;  // a new pattern
+  A = a_built;
   kkt.setup(P, A, GetParam());
   EXPECT_EQ(kkt.analyses(), 2);
   const LinearSystem other =

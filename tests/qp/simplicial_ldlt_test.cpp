@@ -15,12 +15,12 @@
 namespace oba::qp {
 namespace {
 
-using Reference = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>>;
+using Reference = Eigen::SimplicialLDLT<EigenSparse, Eigen::Upper, Eigen::NaturalOrdering<int>>;
 
 // The upper triangle of K = [H, Aᵀ; A, −E] in a random symmetric order:
 // H (n×n) positive definite with random off-diagonal couplings, A (m×n)
 // with `per_row` nonzeros a row, E > 0, so that K is quasi-definite.
-SparseMatrix random_quasi_definite(std::mt19937& rng, int n, int m, int per_row) {
+EigenSparse random_quasi_definite(std::mt19937& rng, int n, int m, int per_row) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_int_distribution<int> column(0, n - 1);
   std::vector<Eigen::Triplet<double>> entries;
@@ -33,7 +33,7 @@ SparseMatrix random_quasi_definite(std::mt19937& rng, int n, int m, int per_row)
     for (int k = 0; k < per_row; ++k) entries.emplace_back(column(rng), n + i, u(rng));
     entries.emplace_back(n + i, n + i, -(0.1 + 0.05 * (u(rng) + 1.0)));
   }
-  SparseMatrix upper(n + m, n + m);
+  EigenSparse upper(n + m, n + m);
   upper.setFromTriplets(entries.begin(), entries.end());
   // A random symmetric permutation, as AMD's would be.
   std::vector<int> order(static_cast<size_t>(n + m));
@@ -41,18 +41,18 @@ SparseMatrix random_quasi_definite(std::mt19937& rng, int n, int m, int per_row)
   std::shuffle(order.begin(), order.end(), rng);
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm(n + m);
   for (int k = 0; k < n + m; ++k) perm.indices()[k] = order[static_cast<size_t>(k)];
-  SparseMatrix permuted(n + m, n + m);
+  EigenSparse permuted(n + m, n + m);
   permuted.selfadjointView<Eigen::Upper>() = upper.selfadjointView<Eigen::Upper>().twistedBy(perm);
   permuted.makeCompressed();
   return permuted;
 }
 
-SparseView view(const SparseMatrix& a) {
+SparseView view(const EigenSparse& a) {
   return SparseView(a.rows(), a.cols(), a.nonZeros(), a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr());
 }
 
 // Factors and solves `a` with both and expects the same bits.
-void expect_same_as_reference(SimplicialLdlt& ours, const SparseMatrix& a, std::mt19937& rng) {
+void expect_same_as_reference(SimplicialLdlt& ours, const EigenSparse& a, std::mt19937& rng) {
   Reference reference;
   reference.compute(a);
   ASSERT_EQ(reference.info(), Eigen::Success);
@@ -70,7 +70,7 @@ void expect_same_as_reference(SimplicialLdlt& ours, const SparseMatrix& a, std::
   // And it solves the system itself, not only Eigen's answer (the full
   // matrix: the permuted triangle's columns are not sorted, which Eigen's
   // selfadjoint product assumes).
-  const SparseMatrix full = a.selfadjointView<Eigen::Upper>();
+  const EigenSparse full = a.selfadjointView<Eigen::Upper>();
   const Eigen::VectorXd residual = full * x - b;
   EXPECT_LT(residual.lpNorm<Eigen::Infinity>(), 1e-10);
 }
@@ -80,7 +80,7 @@ TEST(SimplicialLdlt, FactorsAndSolvesAsEigensSimplicialLdltToTheBit) {
   SimplicialLdlt ours;
   for (int trial = 0; trial < 40; ++trial) {
     const int n = 6 + 6 * (trial % 7), m = 3 * n / 2;
-    const SparseMatrix a = random_quasi_definite(rng, n, m, 2 + trial % 5);
+    const EigenSparse a = random_quasi_definite(rng, n, m, 2 + trial % 5);
     ours.analyse(view(a));
     expect_same_as_reference(ours, a, rng);
   }
@@ -88,13 +88,13 @@ TEST(SimplicialLdlt, FactorsAndSolvesAsEigensSimplicialLdltToTheBit) {
 
 TEST(SimplicialLdlt, KeepsItsAnalysisForNewValuesAndAfterALargerPattern) {
   std::mt19937 rng(7);
-  const SparseMatrix small = random_quasi_definite(rng, 30, 45, 3);
-  const SparseMatrix large = random_quasi_definite(rng, 120, 180, 4);
+  const EigenSparse small = random_quasi_definite(rng, 30, 45, 3);
+  const EigenSparse large = random_quasi_definite(rng, 120, 180, 4);
   SimplicialLdlt ours;
   ours.analyse(view(small));
   expect_same_as_reference(ours, small, rng);
   // New values on the same pattern: factor again without a new analysis.
-  SparseMatrix rescaled = small;
+  EigenSparse rescaled = small;
   for (int q = 0; q < rescaled.nonZeros(); ++q) rescaled.valuePtr()[q] *= 1.5;
   expect_same_as_reference(ours, rescaled, rng);
   // A larger pattern, then the small one again: the arrays only grew.
@@ -106,7 +106,7 @@ TEST(SimplicialLdlt, KeepsItsAnalysisForNewValuesAndAfterALargerPattern) {
 
 TEST(SimplicialLdlt, ReportsAZeroPivot) {
   // [1 1; 1 1] has D = (1, 0).
-  SparseMatrix a(2, 2);
+  EigenSparse a(2, 2);
   a.insert(0, 0) = 1.0;
   a.insert(0, 1) = 1.0;
   a.insert(1, 1) = 1.0;

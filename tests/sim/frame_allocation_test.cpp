@@ -1,20 +1,14 @@
 // A warmed-up frame of a crowded scene (the paper's Cubejam) allocates
-// nothing outside a few named places of the QP layer: the collision layer
-// (the islands' detectors and the island links'), the islands' lists, the
-// position update's close pairs, critical vertices, iterates and contacts,
-// the stages' bookkeeping, the frame loop's own arrays, the QP iterations
-// and the QP layer's work vectors (views into buffers that only grow,
-// qp::carve), its fill-reducing order (qp/amd_ordering.h) and its
-// simplicial LDLᵀ of K and of the normal equations (qp/simplicial_ldlt.h),
-// a new sparsity pattern's analysis included, all reuse storage from frame
-// to frame (issue #17).
-//
-// What may still allocate, and is counted and printed but not asserted
-// (in_qp_setup, by name; 241 allocations in the 3 frames, where there were
-// 3,761, docs/qp.md "Left to do"): containers whose size is each QP's own,
-// which Eigen reallocates whenever the size changes (the Problem's and the
-// Result's vectors, the column starts of the Problem's sparse matrices and
-// of their copies).
+// nothing (issue #17; 3,761 allocations in the 3 frames measured here
+// before the changes that made it so): the collision layer (the islands'
+// detectors and the island links'), the islands' lists, the position
+// update's close pairs, critical vertices, iterates and contacts, the
+// stages' bookkeeping, the frame loop's own arrays, the QP layer's
+// problems, results and matrices and its work vectors (Eigen views onto
+// storage that only grows, qp/storage.h), its fill-reducing order
+// (qp/amd_ordering.h) and its simplicial LDLᵀ of K and of the normal
+// equations (qp/simplicial_ldlt.h), a new sparsity pattern's analysis
+// included, all reuse storage from frame to frame.
 //
 // The frames run on one thread (see the test). The frame measured is a repeated one: after warm-up frames the state is
 // saved, a few frames run, the state is restored and the same frames run
@@ -41,7 +35,6 @@
 #include <iterator>
 #include <map>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "oba/scene/scene_loader.h"
@@ -180,25 +173,6 @@ std::string innermost_oba_function(const FunctionTable& table, const Recorded& r
   return "";
 }
 
-// What may still allocate, by name (see the header comment). Each QP has
-// sizes of its own: a container of exactly that size (Eigen's vectors, the
-// column starts of its sparse matrices) is reallocated when the size
-// changes. The fill-reducing order and symbolic analysis of a new pattern
-// and the iterations themselves (the factorisations, solves and their
-// refinement, the residuals, the polish's rounds) must not allocate.
-bool in_qp_setup(const std::string& demangled_name) {
-  static constexpr std::string_view kSetup[] = {
-      "oba::qp::ProblemBuilder::build(",  // the Problem's vectors
-      "oba::qp::ProblemBuilder::assemble(",  // the Problem's sparse matrices
-      "oba::qp::build_standard_form(",  // the copies of P and A
-      "oba::qp::InteriorPointSolver::solve(",  // the Result's vectors
-      "oba::qp::(anonymous namespace)::Polisher::polish(",  // the Result's vectors
-      "oba::qp::(anonymous namespace)::Polisher::build_constraints(",  // the matrix of constraints
-  };
-  return std::any_of(std::begin(kSetup), std::end(kSetup),
-                     [&](std::string_view s) { return demangled_name.starts_with(s); });
-}
-
 std::string demangled(const std::string& mangled) {
   int status = 0;
   char* d = abi::__cxa_demangle(mangled.c_str(), nullptr, nullptr, &status);
@@ -212,7 +186,7 @@ struct BodyState {
   Quat q;
 };
 
-TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpSetUp) {
+TEST(FrameAllocation, WarmCubejamFrameAllocatesNothing) {
   Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/cubejam.json");
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   World world = std::move(loaded).value();
@@ -268,25 +242,20 @@ TEST(FrameAllocation, WarmCubejamFrameAllocatesOnlyInTheQpSetUp) {
   ASSERT_EQ(first, second) << "the repeated frames differ: the measurement would not be of the same sizes";
   EXPECT_GT(pairs, 100);  // crowded: the cubes are sliding down the channel together
 
-  // Attribute each allocation (the first kMaxRecorded of them).
+  // Attribute each allocation (the first kMaxRecorded of them), for the
+  // report of a failure.
   const FunctionTable table;
   ASSERT_TRUE(table.loaded()) << "no symbol table in /proc/self/exe";
   const long total = g_count.load();
-  std::map<std::string, long> outside, qp;
+  std::map<std::string, long> by_function;
   for (long k = 0; k < std::min(total, kMaxRecorded); ++k) {
     const std::string f = innermost_oba_function(table, recorded[static_cast<size_t>(k)]);
-    const std::string name = f.empty() ? "(no oba function)" : demangled(f);
-    (in_qp_setup(name) ? qp : outside)[name] += 1;
+    by_function[f.empty() ? "(no oba function)" : demangled(f)] += 1;
   }
-  long qp_total = 0;
-  for (const auto& [f, n] : qp) qp_total += n;
-  std::printf("%d frames of Cubejam after frame %d: %ld allocations, %ld of them in the QP set-up\n", kMeasured,
-              kWarmUp, total, qp_total);
-  for (const auto& [f, n] : qp) std::printf("  %6ld  %s\n", n, f.c_str());
+  std::printf("%d frames of Cubejam after frame %d: %ld allocations\n", kMeasured, kWarmUp, total);
   std::string report;
-  for (const auto& [f, n] : outside) report += "  " + std::to_string(n) + "  " + f + "\n";
-  EXPECT_TRUE(outside.empty()) << "allocations outside the QP set-up in a warmed-up frame:\n" << report;
-  ASSERT_LT(total, kMaxRecorded);
+  for (const auto& [f, n] : by_function) report += "  " + std::to_string(n) + "  " + f + "\n";
+  EXPECT_EQ(total, 0) << "allocations in a warmed-up frame, by innermost oba function:\n" << report;
 }
 
 }  // namespace

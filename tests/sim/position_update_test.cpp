@@ -105,15 +105,16 @@ class FailingSolver : public qp::Solver {
  public:
   explicit FailingSolver(int fail_on) : fail_on_(fail_on), inner_(qp::make_solver(qp::Backend::Oba)) {}
   std::string_view name() const override { return "failing"; }
-  qp::Result solve(const qp::Problem& p) override {
+  void solve(const qp::Problem& p, qp::Result& result) override {
     if (++calls_ == fail_on_) {
-      qp::Result r;
-      r.status = qp::Status::PrimalInfeasible;
-      return r;
+      result = qp::Result();
+      result.status = qp::Status::PrimalInfeasible;
+      return;
     }
-    return inner_->solve(p);
+    inner_->solve(p, result);
   }
-  void set_warm_start(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) override {}
+  void set_warm_start(Eigen::Ref<const Eigen::VectorXd>, Eigen::Ref<const Eigen::VectorXd>,
+                      Eigen::Ref<const Eigen::VectorXd>) override {}
 
  private:
   int fail_on_;

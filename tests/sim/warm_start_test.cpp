@@ -150,9 +150,12 @@ class UnsolvedSolver : public qp::Solver {
       : unsolved_on_(unsolved_on), status_(status), with_iterate_(with_iterate),
         inner_(qp::make_solver(qp::Backend::Oba, stage_qp_settings())) {}
   std::string_view name() const override { return "unsolved"; }
-  qp::Result solve(const qp::Problem& p) override {
+  void solve(const qp::Problem& p, qp::Result& result) override {
     const bool unsolved = ++calls_ == unsolved_on_ || unsolved_on_ == 0;
-    if (!unsolved) return inner_->solve(p);
+    if (!unsolved) {
+      inner_->solve(p, result);
+      return;
+    }
     qp::Result r;
     if (with_iterate_) {
       r.x = 0.5 * inner_->solve(p).x;
@@ -161,9 +164,10 @@ class UnsolvedSolver : public qp::Solver {
       r.residuals = qp::compute_residuals(p, r.x, r.y, r.z);
     }
     r.status = status_;
-    return r;
+    result = std::move(r);
   }
-  void set_warm_start(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) override {}
+  void set_warm_start(Eigen::Ref<const Eigen::VectorXd>, Eigen::Ref<const Eigen::VectorXd>,
+                      Eigen::Ref<const Eigen::VectorXd>) override {}
 
  private:
   int unsolved_on_;  // 0: every solve

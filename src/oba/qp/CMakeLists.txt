@@ -1,6 +1,7 @@
 # The QP layer: problem, builder, QPS files and two solver backends (Clp, and
 # oba's interior-point method). Stands alone: depends on no other layer.
 add_library(oba_qp STATIC
+  storage.cpp
   problem.cpp
   problem_builder.cpp
   solver.cpp

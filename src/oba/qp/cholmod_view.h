@@ -28,7 +28,7 @@ inline cholmod_sparse upper_triangle_view(int n, int* outer, int* inner, double*
 }
 
 // The same of an Eigen matrix's upper triangle (compressed first).
-inline cholmod_sparse upper_triangle_view(SparseMatrix& m) {
+inline cholmod_sparse upper_triangle_view(EigenSparse& m) {
   m.makeCompressed();
   return upper_triangle_view(static_cast<int>(m.rows()), m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr());
 }

@@ -20,7 +20,7 @@ double to_clp(double bound) {
   return bound;
 }
 
-std::vector<double> to_clp(const Eigen::VectorXd& v) {
+std::vector<double> to_clp(const Vector& v) {
   std::vector<double> out(static_cast<std::size_t>(v.size()));
   for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = to_clp(v[i]);
   return out;
@@ -40,7 +40,7 @@ Status status_from_clp(const ClpSimplex& model) {
 // iterate, which Clp sometimes ends with huge free variables of no curvature.
 double data_scale(const Problem& p) {
   double scale = 1.0;
-  for (const Eigen::VectorXd* v : {&p.l, &p.u, &p.xl, &p.xu})
+  for (const Vector* v : {&p.l, &p.u, &p.xl, &p.xu})
     for (Eigen::Index i = 0; i < v->size(); ++i)
       if (std::isfinite((*v)[i])) scale = std::max(scale, std::abs((*v)[i]));
   return scale;
@@ -60,11 +60,9 @@ double worst(const Residuals& r) { return std::max({r.primal_relative, r.dual_re
 Result ClpSolver::solve_with(const Problem& problem, Algorithm algorithm) const {
   const int n = problem.num_variables();
   const int m = problem.num_constraints();
-  SparseMatrix a = problem.A;
-  a.makeCompressed();
+  const SparseMatrix& a = problem.A;
   // Clp reads the lower triangle column by column: the transpose of our upper one.
-  SparseMatrix lower = problem.P.transpose();
-  lower.makeCompressed();
+  const SparseMatrix lower = problem.P.transpose();
 
   ClpSimplex model;
   model.setLogLevel(settings.verbose ? 1 : 0);
@@ -112,7 +110,7 @@ Result ClpSolver::solve_with(const Problem& problem, Algorithm algorithm) const 
   return result;
 }
 
-Result ClpSolver::solve(const Problem& problem) {
+void ClpSolver::solve(const Problem& problem, Result& out) {
   validate(problem);
   const auto start = std::chrono::steady_clock::now();
   std::vector<Algorithm> attempts{algorithm_};
@@ -131,7 +129,7 @@ Result ClpSolver::solve(const Problem& problem) {
   }
   best.iterations = iterations;
   best.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return best;
+  out = std::move(best);
 }
 
 }  // namespace oba::qp

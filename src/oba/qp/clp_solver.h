@@ -38,10 +38,12 @@ class ClpSolver final : public Solver {
   explicit ClpSolver(Algorithm algorithm = Algorithm::Automatic) : algorithm_(algorithm) {}
 
   std::string_view name() const override { return "clp"; }
+  using Solver::solve;
   /// Iterations are summed over the methods tried.
-  Result solve(const Problem& problem) override;
+  void solve(const Problem& problem, Result& result) override;
   /// Ignored: a fresh Clp model is built for every solve.
-  void set_warm_start(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&) override {}
+  void set_warm_start(Eigen::Ref<const Eigen::VectorXd>, Eigen::Ref<const Eigen::VectorXd>,
+                      Eigen::Ref<const Eigen::VectorXd>) override {}
 
  private:
   Result solve_with(const Problem& problem, Algorithm algorithm) const;

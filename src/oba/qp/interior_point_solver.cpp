@@ -48,7 +48,8 @@ class StallWatch {
 
 }  // namespace
 
-void InteriorPointSolver::set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) {
+void InteriorPointSolver::set_warm_start(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
+                                         Eigen::Ref<const Eigen::VectorXd> z) {
   grown_head(warm_x_, x.size()) = x;
   grown_head(warm_y_, y.size()) = y;
   grown_head(warm_z_, z.size()) = z;
@@ -249,7 +250,7 @@ bool InteriorPointSolver::warm_initialise(const Problem& problem) {
   return true;
 }
 
-Result InteriorPointSolver::solve(const Problem& problem) {
+void InteriorPointSolver::solve(const Problem& problem, Result& result) {
   validate(problem);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -258,17 +259,14 @@ Result InteriorPointSolver::solve(const Problem& problem) {
   const int n = form_.n;
   const int m = form_.m;
   total_ = n + m;
-  Result result;
-  result.x.setZero(n);
-  result.y.setZero(problem.num_constraints());
-  result.z.setZero(n);
+  result.reset(n, problem.num_constraints());
   if (form_.trivially_infeasible) {
     has_warm_start_ = false;
     result.status = Status::PrimalInfeasible;
     result.residuals = compute_residuals(problem, result.x, result.y, result.z, residual_scratch_);
     result.objective = result.residuals.primal_objective;
     result.seconds = elapsed();
-    return result;
+    return;
   }
 
   start_iterate(problem);
@@ -317,7 +315,6 @@ Result InteriorPointSolver::solve(const Problem& problem) {
   // ½xᵀPx + qᵀx + r at result.x, which the last residuals were computed at.
   result.objective = result.residuals.primal_objective;
   result.seconds = elapsed();
-  return result;
 }
 
 void InteriorPointSolver::start_iterate(const Problem& problem) {

@@ -31,10 +31,12 @@ namespace oba::qp {
 class InteriorPointSolver final : public Solver {
  public:
   std::string_view name() const override { return "oba"; }
-  Result solve(const Problem& problem) override;
+  using Solver::solve;
+  void solve(const Problem& problem, Result& result) override;
   /// The next solve starts from x (pushed strictly inside its bounds) with
   /// multipliers taken from y and z. Only used when the sizes match.
-  void set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) override;
+  void set_warm_start(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
+                      Eigen::Ref<const Eigen::VectorXd> z) override;
 
   /// Symbolic analyses done by this solver object: equal to the number of
   /// solves only if no sparsity pattern was ever re-used.

@@ -35,7 +35,7 @@ void append(std::string& out, const void* data, std::size_t bytes) {
   out.append(static_cast<const char*>(data), bytes);
 }
 
-void append_vector(std::string& out, const Eigen::VectorXd& v) {
+void append_vector(std::string& out, const Vector& v) {
   append(out, v.data(), sizeof(double) * static_cast<std::size_t>(v.size()));
 }
 
@@ -97,10 +97,8 @@ bool read_until_closed(int fd, std::chrono::steady_clock::time_point deadline, s
 
 Result failed(const Problem& problem, Status status) {
   Result r;
+  r.reset(problem.num_variables(), problem.num_constraints());
   r.status = status;
-  r.x = Eigen::VectorXd::Zero(problem.num_variables());
-  r.y = Eigen::VectorXd::Zero(problem.num_constraints());
-  r.z = Eigen::VectorXd::Zero(problem.num_variables());
   return r;
 }
 
@@ -125,7 +123,7 @@ Result decode(const Problem& problem, const std::string& message) {
   r.residuals = h.residuals;
   // Copied, not mapped: after the one-byte tag the doubles are not aligned.
   const char* data = message.data() + 1 + sizeof h;
-  auto read = [&data](Eigen::VectorXd& v, Eigen::Index size) {
+  auto read = [&data](Vector& v, Eigen::Index size) {
     v.resize(size);
     std::memcpy(v.data(), data, sizeof(double) * static_cast<std::size_t>(size));
     data += sizeof(double) * static_cast<std::size_t>(size);
@@ -145,11 +143,12 @@ IsolatedSolver::IsolatedSolver(std::unique_ptr<Solver> inner, double wall_limit_
   settings = inner_->settings;
 }
 
-void IsolatedSolver::set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) {
+void IsolatedSolver::set_warm_start(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
+                                    Eigen::Ref<const Eigen::VectorXd> z) {
   inner_->set_warm_start(x, y, z);
 }
 
-Result IsolatedSolver::solve(const Problem& problem) {
+void IsolatedSolver::solve(const Problem& problem, Result& result) {
   validate(problem);  // a malformed problem throws here, before any fork
   // One child at a time in the whole process: islands solve on several
   // threads (sim/simulation.h), and a second child forked while the first
@@ -161,7 +160,10 @@ Result IsolatedSolver::solve(const Problem& problem) {
   inner_->settings = settings;
   const auto start = std::chrono::steady_clock::now();
   int fds[2];
-  if (::pipe(fds) != 0) return failed(problem, Status::NumericalFailure);
+  if (::pipe(fds) != 0) {
+    result = failed(problem, Status::NumericalFailure);
+    return;
+  }
   // The child inherits the C streams' buffers, and a backend that calls
   // exit() (Clp does, after "dual off to infinity") would write them a
   // second time.
@@ -170,7 +172,8 @@ Result IsolatedSolver::solve(const Problem& problem) {
   if (child < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    return failed(problem, Status::NumericalFailure);
+    result = failed(problem, Status::NumericalFailure);
+    return;
   }
   if (child == 0) {
     ::close(fds[0]);
@@ -190,11 +193,10 @@ Result IsolatedSolver::solve(const Problem& problem) {
   while (::waitpid(child, &wait_status, 0) < 0 && errno == EINTR) {
   }
   const bool exited_cleanly = WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
-  Result r = !finished       ? failed(problem, Status::IterationLimit)
-             : exited_cleanly ? decode(problem, message)
-                              : failed(problem, Status::NumericalFailure);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
+  result = !finished       ? failed(problem, Status::IterationLimit)
+           : exited_cleanly ? decode(problem, message)
+                            : failed(problem, Status::NumericalFailure);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace oba::qp

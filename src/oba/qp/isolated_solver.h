@@ -33,9 +33,11 @@ class IsolatedSolver final : public Solver {
   /// child is a failed Result (x, y, z zero), and an exception thrown in
   /// the child is thrown again here (std::invalid_argument as itself, any
   /// other as std::runtime_error).
-  Result solve(const Problem& problem) override;
+  void solve(const Problem& problem, Result& result) override;
+  using Solver::solve;
   /// Passed on to the wrapped backend, whose copy in the child uses it.
-  void set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) override;
+  void set_warm_start(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
+                      Eigen::Ref<const Eigen::VectorXd> z) override;
 
  private:
   std::unique_ptr<Solver> inner_;

@@ -99,7 +99,7 @@ class KktSystem {
   bool analysed_ = false;
   int analyses_ = 0;
   // Work vectors of n + m entries, views into storage_, which grows to the
-  // largest system met (carve, solver.h).
+  // largest system met (carve, storage.h).
   Eigen::VectorXd storage_;
   VectorView rhs_{nullptr, 0}, sol_{nullptr, 0}, residual_{nullptr, 0}, correction_{nullptr, 0},
       permuted_{nullptr, 0}, product_{nullptr, 0};

@@ -95,7 +95,7 @@ class NormalEquations {
   std::vector<int> pattern_outer_, pattern_inner_, mark_, position_, fill_, owner_, place_;
   std::vector<std::pair<int, int>> column_;
   // W's diagonal, the solves' products and right side in N's order: views
-  // into storage_, which grows to the largest system met (carve, solver.h).
+  // into storage_, which grows to the largest system met (carve, storage.h).
   Eigen::VectorXd storage_;
   VectorView w_{nullptr, 0}, ax_{nullptr, 0}, x_{nullptr, 0}, z_{nullptr, 0};
 };

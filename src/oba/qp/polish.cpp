@@ -114,8 +114,7 @@ void Polisher::build_constraints(const Problem& p, bool active_only) {
     const bool kept = active_only ? in_set_[k] != 0 : std::isfinite(p.xl[j]) || std::isfinite(p.xu[j]);
     row_of_[k] = kept ? rows++ : -1;
   }
-  c_.resize(rows, n);  // keeps its storage while the size holds
-  c_.resizeNonZeros(p.A.nonZeros() + n);
+  c_.reset(rows, n, p.A.nonZeros() + n);
   int* outer = c_.outerIndexPtr();
   int* inner = c_.innerIndexPtr();
   double* value = c_.valuePtr();
@@ -135,7 +134,7 @@ void Polisher::build_constraints(const Problem& p, bool active_only) {
     }
   }
   outer[n] = pos;
-  c_.resizeNonZeros(pos);
+  c_.finish();
 }
 
 int Polisher::row_of(const Active& a) const { return row_of_[static_cast<size_t>(a.index)]; }

@@ -6,7 +6,7 @@
 
 namespace oba::qp {
 
-double Problem::objective(const Eigen::VectorXd& x) const {
+double Problem::objective(Eigen::Ref<const Eigen::VectorXd> x) const {
   return 0.5 * x.dot(P.selfadjointView<Eigen::Upper>() * x) + q.dot(x) + r;
 }
 
@@ -14,7 +14,7 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("invalid QP: " + what); }
 
-void check_bounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const char* kind) {
+void check_bounds(const Vector& lo, const Vector& hi, const char* kind) {
   for (Eigen::Index i = 0; i < lo.size(); ++i) {
     if (std::isnan(lo[i]) || std::isnan(hi[i]) || lo[i] == kInfinity || hi[i] == -kInfinity ||
         lo[i] > hi[i]) {

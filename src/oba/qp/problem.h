@@ -6,11 +6,12 @@
 // with P symmetric positive semidefinite. Infinite bounds (±kInfinity) mean
 // "no bound"; a row with l = u is an equality. The stages fill a Problem
 // through ProblemBuilder (problem_builder.h); QPS files give one through
-// read_qps (qps.h).
+// read_qps (qps.h). Its vectors and matrices keep their storage from one
+// problem to the next (storage.h): a Problem refilled for QPs of changing
+// sizes stops allocating once it has met the largest.
 #pragma once
 
-#include <Eigen/Core>
-#include <Eigen/SparseCore>
+#include "oba/qp/storage.h"
 
 #include <limits>
 #include <string>
@@ -19,10 +20,6 @@ namespace oba::qp {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-/// A matrix of the same storage on arrays of the caller's.
-using SparseView = Eigen::Map<const SparseMatrix>;
-
 struct Problem {
   std::string name;
 
@@ -30,20 +27,20 @@ struct Problem {
   /// entries below the diagonal are an error. Storing one triangle is what the
   /// LDLᵀ factorisation and QPS files want, and halves the memory.
   SparseMatrix P;
-  Eigen::VectorXd q;  ///< n, linear objective
-  double r = 0.0;     ///< objective constant
+  Vector q;        ///< n, linear objective
+  double r = 0.0;  ///< objective constant
 
-  SparseMatrix A;      ///< m×n constraint matrix
-  Eigen::VectorXd l;   ///< m, row lower bounds (-kInfinity for none)
-  Eigen::VectorXd u;   ///< m, row upper bounds (+kInfinity for none)
-  Eigen::VectorXd xl;  ///< n, variable lower bounds
-  Eigen::VectorXd xu;  ///< n, variable upper bounds
+  SparseMatrix A;  ///< m×n constraint matrix
+  Vector l;        ///< m, row lower bounds (-kInfinity for none)
+  Vector u;        ///< m, row upper bounds (+kInfinity for none)
+  Vector xl;       ///< n, variable lower bounds
+  Vector xu;       ///< n, variable upper bounds
 
   int num_variables() const { return static_cast<int>(q.size()); }
   int num_constraints() const { return static_cast<int>(l.size()); }
 
   /// ½ xᵀPx + qᵀx + r.
-  double objective(const Eigen::VectorXd& x) const;
+  double objective(Eigen::Ref<const Eigen::VectorXd> x) const;
 };
 
 /// Throws std::invalid_argument, naming the offending entry, when the sizes

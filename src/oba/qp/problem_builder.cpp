@@ -66,12 +66,10 @@ void ProblemBuilder::assemble(const std::vector<Entry>& entries, int rows, int c
 
   // Pass 2: stable counting sort by column, straight into the CSC arrays; rows
   // stay increasing inside each column because pass 1 ordered them.
-  out.resize(rows, cols);  // keeps the outer index array when cols is unchanged
-  out.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  out.reset(rows, cols, static_cast<Eigen::Index>(nnz));  // column starts all 0
   int* outer = out.outerIndexPtr();
   int* inner = out.innerIndexPtr();
   double* value = out.valuePtr();
-  std::fill(outer, outer + cols + 1, 0);
   for (const Entry& e : sorted_) ++outer[e.col + 1];
   for (int j = 0; j < cols; ++j) outer[j + 1] += outer[j];
   count_.assign(outer, outer + cols);
@@ -100,7 +98,7 @@ void ProblemBuilder::assemble(const std::vector<Entry>& entries, int rows, int c
     start = end;
   }
   outer[cols] = write;
-  out.resizeNonZeros(write);
+  out.finish();
 }
 
 void ProblemBuilder::build(Problem& out) {

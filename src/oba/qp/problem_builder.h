@@ -2,9 +2,10 @@
 // a variable per unknown, a row per linearised constraint (paper eqs. 11-12,
 // 16, 20, 22, 25), terms of the objective (eqs. 5, 6, 23) one body at a time.
 //
-// All storage (entry lists, the sort buffers and the Problem's own matrices)
-// keeps its capacity across clear(), so once a frame has been built with the
-// largest size seen, building the next ones does not allocate.
+// All storage (entry lists, the sort buffers, and the Problem's vectors and
+// matrices, storage.h) keeps its capacity across clear(), so once a frame
+// has been built with the largest size seen, building the next ones does
+// not allocate.
 #pragma once
 
 #include "oba/qp/problem.h"

@@ -4,7 +4,6 @@
 #include "oba/qp/interior_point_solver.h"
 
 #include <algorithm>
-#include <new>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -51,24 +50,6 @@ void add_side(double value, double lo, double hi, double dual, SideTotals& t) {
 
 }  // namespace
 
-Eigen::VectorBlock<Eigen::VectorXd> grown_head(Eigen::VectorXd& buffer, Eigen::Index n) {
-  if (buffer.size() < n) buffer.resize(n);
-  return buffer.head(n);
-}
-
-void carve(Eigen::VectorXd& buffer, std::initializer_list<std::pair<VectorView*, Eigen::Index>> views) {
-  constexpr Eigen::Index kLine = 8;  // doubles per 64-byte line, Eigen's widest alignment
-  auto padded = [](Eigen::Index n) { return (n + kLine - 1) / kLine * kLine; };
-  Eigen::Index total = 0;
-  for (const auto& [view, size] : views) total += padded(size);
-  grown_head(buffer, total);
-  double* next = buffer.data();
-  for (const auto& [view, size] : views) {
-    new (view) VectorView(next, size);  // Eigen's way of pointing a Map elsewhere
-    next += padded(size);
-  }
-}
-
 Residuals compute_residuals(const Problem& p, Eigen::Ref<const Eigen::VectorXd> x,
                             Eigen::Ref<const Eigen::VectorXd> y, Eigen::Ref<const Eigen::VectorXd> z) {
   ResidualScratch scratch;
@@ -100,6 +81,17 @@ Residuals compute_residuals(const Problem& p, Eigen::Ref<const Eigen::VectorXd> 
   r.gap_relative = std::abs(r.primal_objective - r.dual_objective) /
                    std::max({1.0, std::abs(r.primal_objective), std::abs(r.dual_objective)});
   return r;
+}
+
+void Result::reset(Eigen::Index n, Eigen::Index m) {
+  status = Status::NumericalFailure;
+  x.setZero(n);
+  y.setZero(m);
+  z.setZero(n);
+  objective = 0.0;
+  residuals = {};
+  iterations = 0;
+  seconds = 0.0;
 }
 
 Backend parse_backend(std::string_view name) {

@@ -1,7 +1,7 @@
 // The interface every QP backend implements, with its settings and result.
 //
 // Status and errors are kept apart (as OSQP does): a solve that ends at an
-// iteration limit, or finds the problem infeasible, returns a Result with that
+// iteration limit, or finds the problem infeasible, gives a Result with that
 // Status for the caller to act on (the position update rolls back on
 // PrimalInfeasible, paper Table 1); a malformed Problem throws
 // std::invalid_argument before any work is done.
@@ -9,10 +9,8 @@
 
 #include "oba/qp/problem.h"
 
-#include <initializer_list>
 #include <memory>
 #include <string_view>
-#include <utility>
 
 namespace oba::qp {
 
@@ -71,22 +69,6 @@ struct Residuals {
 Residuals compute_residuals(const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x,
                             Eigen::Ref<const Eigen::VectorXd> y, Eigen::Ref<const Eigen::VectorXd> z);
 
-/// The first `n` entries of `buffer`, which grows (and only grows) to hold
-/// them: scratch vectors of QPs of changing sizes that stop allocating once
-/// they have met the largest.
-Eigen::VectorBlock<Eigen::VectorXd> grown_head(Eigen::VectorXd& buffer, Eigen::Index n);
-
-/// A view of a QP-sized vector: the head of a buffer that only grows.
-using VectorView = Eigen::Map<Eigen::VectorXd>;
-
-/// Points each of `views` at `size` entries of `buffer`, one after the
-/// other, growing the buffer if it is too short: the work vectors of QPs of
-/// changing sizes, which stop allocating once they have met the largest.
-/// Each view starts a whole number of cache lines into the buffer, so that
-/// it is aligned as a vector of its own would be and Eigen's vectorised
-/// reductions sum its entries in the same order.
-void carve(Eigen::VectorXd& buffer, std::initializer_list<std::pair<VectorView*, Eigen::Index>> views);
-
 /// The products Px, Ax and Aᵀy of compute_residuals, in the heads of buffers
 /// that only grow: a caller that keeps one computes residuals of QPs of any
 /// size without allocating once it has met the largest.
@@ -99,15 +81,22 @@ Residuals compute_residuals(const Problem& problem, Eigen::Ref<const Eigen::Vect
                             Eigen::Ref<const Eigen::VectorXd> y, Eigen::Ref<const Eigen::VectorXd> z,
                             ResidualScratch& scratch);
 
+/// A solve's answer. The vectors keep their storage from one solve to the
+/// next (storage.h): a caller that keeps its Result and hands it to every
+/// solve stops allocating once it has met the largest QP.
 struct Result {
   Status status = Status::NumericalFailure;
-  Eigen::VectorXd x;  ///< primal solution (n)
-  Eigen::VectorXd y;  ///< row duals (m)
-  Eigen::VectorXd z;  ///< variable-bound duals (n)
+  Vector x;  ///< primal solution (n)
+  Vector y;  ///< row duals (m)
+  Vector z;  ///< variable-bound duals (n)
   double objective = 0.0;  ///< ½xᵀPx + qᵀx + r at x
   Residuals residuals;
   int iterations = 0;
   double seconds = 0.0;
+
+  /// The state a backend starts a solve from: x and z zero of size n, y
+  /// zero of size m, every other field its default.
+  void reset(Eigen::Index n, Eigen::Index m);
 };
 
 class Solver {
@@ -115,13 +104,23 @@ class Solver {
   virtual ~Solver() = default;
   virtual std::string_view name() const = 0;
 
-  /// Solves `problem`; throws std::invalid_argument if it is malformed.
-  virtual Result solve(const Problem& problem) = 0;
+  /// Solves `problem` into `result`, whose earlier contents are replaced
+  /// (its storage is reused); throws std::invalid_argument if the problem
+  /// is malformed.
+  virtual void solve(const Problem& problem, Result& result) = 0;
+
+  /// The same into a fresh Result, for callers that solve once.
+  Result solve(const Problem& problem) {
+    Result result;
+    solve(problem, result);
+    return result;
+  }
 
   /// Offers a starting point for the next solve (for instance the last
   /// solution, when the problem changed a little). Backends may ignore it;
   /// the answer must not depend on it beyond the tolerances.
-  virtual void set_warm_start(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z) = 0;
+  virtual void set_warm_start(Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<const Eigen::VectorXd> y,
+                              Eigen::Ref<const Eigen::VectorXd> z) = 0;
 
   Settings settings;
 };

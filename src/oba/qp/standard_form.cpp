@@ -127,8 +127,7 @@ void build_standard_form(const Problem& p, StandardForm& f) {
 
   // Working A: the kept rows in their order, then one row per fixed variable.
   SparseMatrix& a = f.A;
-  a.resize(m, n);
-  a.resizeNonZeros(p.A.nonZeros() + (m - kept));
+  a.reset(m, n, p.A.nonZeros() + (m - kept));
   {
     int* outer = a.outerIndexPtr();
     int* inner = a.innerIndexPtr();
@@ -149,7 +148,7 @@ void build_standard_form(const Problem& p, StandardForm& f) {
       }
     }
     outer[n] = pos;
-    a.resizeNonZeros(pos);
+    a.finish();
   }
   f.P = p.P;
 
@@ -204,7 +203,7 @@ void build_standard_form(const Problem& p, StandardForm& f) {
 
 void recover(const StandardForm& f, const Problem& p, Eigen::Ref<const Eigen::VectorXd> x_bar,
              Eigen::Ref<const Eigen::VectorXd> y_hat,
-             Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z) {
+             Vector& x, Vector& y, Vector& z) {
   const int n = f.n;
   x = f.d.cwiseProduct(x_bar);
   y.setZero(p.num_constraints());

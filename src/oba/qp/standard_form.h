@@ -32,7 +32,7 @@ struct StandardForm {
   SparseMatrix P;  ///< scaled, upper triangle
   SparseMatrix A;  ///< scaled working rows
   // The vectors are views of the present problem's size into storage,
-  // which grows to the largest problem met (carve, solver.h).
+  // which grows to the largest problem met (carve, storage.h).
   VectorView q{nullptr, 0};
   VectorView lo{nullptr, 0}, hi{nullptr, 0};  ///< n + m bounds of v; lo == hi only on rows (equalities)
   VectorView d{nullptr, 0}, e{nullptr, 0};    ///< variable and row scaling
@@ -63,6 +63,6 @@ void build_standard_form(const Problem& problem, StandardForm& out);
 /// Maps a solution of the standard form (x̄, and ŷ: one dual per entry of v)
 /// to the original problem's x, y (rows) and z (bounds).
 void recover(const StandardForm& form, const Problem& problem, Eigen::Ref<const Eigen::VectorXd> x_bar,
-             Eigen::Ref<const Eigen::VectorXd> y_hat, Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z);
+             Eigen::Ref<const Eigen::VectorXd> y_hat, Vector& x, Vector& y, Vector& z);
 
 }  // namespace oba::qp

@@ -190,7 +190,8 @@ AccelerationUpdateStats AccelerationUpdate::solve(World& world, std::span<const 
   // the tolerance of the tight/slack test, which no smaller move can pass
   // (docs/contact-response.md).
   const int iterations = std::max(1, world.settings.solver.acceleration_iterations);
-  qp::Result result, solved_result;
+  qp::Result& result = result_;
+  qp::Result& solved_result = solved_result_;  // this call's only once `solved`
   bool solved = false;
   build(world, contacts);
   StageQpOptions options;

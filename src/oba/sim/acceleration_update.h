@@ -92,6 +92,9 @@ class AccelerationUpdate {
   QpLog* log_ = nullptr;
   qp::ProblemBuilder builder_;
   qp::Problem problem_;
+  // The last solve's and the last solved one's, kept for their storage
+  // (qp/storage.h).
+  qp::Result result_, solved_result_;
   ResponseBodies bodies_;
   std::span<const Joint> joints_;  // those of the call being solved
   std::vector<collision::Contact> static_contacts_;  // those of the last call's contacts that carry force

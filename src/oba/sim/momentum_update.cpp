@@ -196,7 +196,7 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
   for (int b : bodies_.bodies()) mass += world.bodies[static_cast<size_t>(b)].mass;
   const double rounding = 0.5 * mass * kStaticVelocity * kStaticVelocity;
 
-  qp::Result result;
+  qp::Result& result = result_;  // every call solves at least once
   StageQpOptions options;
   options.stage = QpStage::kMomentum;
   options.pairs = static_cast<int>(contacts.size());

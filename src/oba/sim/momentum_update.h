@@ -112,6 +112,7 @@ class MomentumUpdate {
   QpLog* log_ = nullptr;
   qp::ProblemBuilder builder_;
   qp::Problem problem_;
+  qp::Result result_;  // the last solve's, kept for its storage (qp/storage.h)
   Eigen::VectorXd px_;  // P x of the energy test, in its head
   ResponseBodies bodies_;
   std::vector<double> v_minus_;

@@ -185,7 +185,7 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
   builder_.build(out);
 }
 
-void PositionQp::read_loads(const Eigen::VectorXd& y, std::span<ClosePair> pairs) const {
+void PositionQp::read_loads(Eigen::Ref<const Eigen::VectorXd> y, std::span<ClosePair> pairs) const {
   if (y.size() != builder_.num_rows()) return;
   for (size_t k = 0; k < pairs.size() && k < layout_.first_row.size(); ++k) {
     ClosePair& pair = pairs[k];
@@ -194,13 +194,14 @@ void PositionQp::read_loads(const Eigen::VectorXd& y, std::span<ClosePair> pairs
   }
 }
 
-bool PositionQp::carry_duals(const Layout& earlier, const Eigen::VectorXd& y_earlier,
-                             const Eigen::VectorXd& z_earlier, Eigen::Ref<Eigen::VectorXd> y,
+bool PositionQp::carry_duals(const Layout& earlier, Eigen::Ref<const Eigen::VectorXd> y_earlier,
+                             Eigen::Ref<const Eigen::VectorXd> z_earlier, Eigen::Ref<Eigen::VectorXd> y,
                              Eigen::Ref<Eigen::VectorXd> z) const {
   if (earlier.elastic || layout_.elastic || earlier.pair_var.size() > layout_.pair_var.size()) return false;
   y.setZero();
   z.setZero();
-  auto carry = [&](int from, int to, int count, const Eigen::VectorXd& src, Eigen::Ref<Eigen::VectorXd> dst) {
+  auto carry = [&](int from, int to, int count, const Eigen::Ref<const Eigen::VectorXd>& src,
+                   Eigen::Ref<Eigen::VectorXd> dst) {
     if (from >= 0 && to >= 0) dst.segment(to, count) = src.segment(from, count);
   };
   for (size_t b = 0; b < layout_.body_var.size() && b < earlier.body_var.size(); ++b) {

@@ -57,7 +57,7 @@ class PositionQp {
   int num_vertex_rows() const { return vertex_rows_; }
 
   // Sets each pair's load from the row duals `y` of the QP last built.
-  void read_loads(const Eigen::VectorXd& y, std::span<ClosePair> pairs) const;
+  void read_loads(Eigen::Ref<const Eigen::VectorXd> y, std::span<ClosePair> pairs) const;
 
   // Where a QP keeps each body's, pair's and joint's variables and rows.
   struct Layout {
@@ -74,8 +74,9 @@ class PositionQp {
   // the earlier pairs and critical vertices are each a prefix of today's.
   // y and z have the sizes of the QP last built (rows, variables). Returns
   // false (and leaves y, z alone) when either QP is elastic.
-  bool carry_duals(const Layout& earlier, const Eigen::VectorXd& y_earlier, const Eigen::VectorXd& z_earlier,
-                   Eigen::Ref<Eigen::VectorXd> y, Eigen::Ref<Eigen::VectorXd> z) const;
+  bool carry_duals(const Layout& earlier, Eigen::Ref<const Eigen::VectorXd> y_earlier,
+                   Eigen::Ref<const Eigen::VectorXd> z_earlier, Eigen::Ref<Eigen::VectorXd> y,
+                   Eigen::Ref<Eigen::VectorXd> z) const;
 
  private:
   void add_vertex_row(const World& world, const ClosePair& pair, int pair_var, const Vec3& origin, int body,

@@ -101,6 +101,7 @@ struct PositionUpdate::Loop {
   std::vector<Pose> best;
   double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
   double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
+  qp::Result result;        // the present QP's, swapped with last_result on a step
   qp::Result last_result;   // the last successful QP and its layout, for polish_guess
   PositionQp::Layout last_layout;
   Eigen::VectorXd guess_x, guess_y, guess_z;  // in their heads (qp::grown_head)
@@ -250,7 +251,7 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
   return added;
 }
 
-void PositionUpdate::apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x) {
+void PositionUpdate::apply_step(World& world, const PositionTargets& targets, Eigen::Ref<const Eigen::VectorXd> x) {
   for (int body : bodies_) {
     const size_t i = static_cast<size_t>(body);
     Body& b = world.bodies[i];
@@ -307,7 +308,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       converged = true;
       break;
     }
-    qp::Result result;
+    qp::Result& result = loop.result;
     solve_step(s, loop, result);
     ++loop.stats.iterations;
     if (!stage_failed(result)) {

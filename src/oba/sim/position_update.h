@@ -133,7 +133,7 @@ class PositionUpdate {
   // Finds close pairs, recomputes every plane and grows C; returns the
   // number of critical vertices added and sets the deepest overlap.
   int detect(const World& world, const std::vector<BodyReach>& reach, double& max_overlap);
-  void apply_step(World& world, const PositionTargets& targets, const Eigen::VectorXd& x);
+  void apply_step(World& world, const PositionTargets& targets, Eigen::Ref<const Eigen::VectorXd> x);
 
   // The steps of run, the loop of Table 1, on its state (loop_, kept from
   // run to run so that its vectors keep their capacity).

@@ -6,7 +6,7 @@ int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, Qp
                    const qp::Problem& problem, const StageQpOptions& options, qp::Result& result) {
   int qps = 0;
   const auto solve_with = [&](qp::Solver& s) {
-    result = solve_polished(s, problem, options.stalled_gap);
+    solve_polished(s, problem, result, options.stalled_gap);
     ++qps;
     if (log != nullptr) log->add(options.stage, problem, options.pairs, result);
   };

@@ -69,9 +69,11 @@ inline constexpr double kResponseStalledGap = 1e-8;
 // the position update, whose loop solves again from wherever the QP leaves
 // it and needs feasibility, not the last digits of optimality (a pile's
 // position QP can stall at a gap of 1.4e-8 with exact feasibility).
-inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem,
-                                 double stalled_gap = kResponseStalledGap) {
-  qp::Result result = solver.solve(problem);
+//
+// The answer goes into `result`, whose storage the solve reuses.
+inline void solve_polished(qp::Solver& solver, const qp::Problem& problem, qp::Result& result,
+                           double stalled_gap = kResponseStalledGap) {
+  solver.solve(problem, result);
   if (result.status == qp::Status::IterationLimit) {
     // Stalled near the optimum: take it if polishing confirms it, or if it
     // meets the QP layer's default accuracy.
@@ -82,10 +84,9 @@ inline qp::Result solve_polished(qp::Solver& solver, const qp::Problem& problem,
                           r.gap_relative <= std::max(usual.eps_gap, stalled_gap);
     result.status = qp::Status::Optimal;
     if (!qp::polish(problem, result) && !accurate) result.status = qp::Status::IterationLimit;
-    return result;
+    return;
   }
   qp::polish(problem, result);
-  return result;
 }
 
 // Whether a stage's solve gave no usable answer.
@@ -158,9 +159,9 @@ struct StageQpOptions {
   // solve is solved again cold: a warm start can leave the interior-point
   // method too close to the boundary to recover, and the cold start is the
   // reference.
-  const Eigen::VectorXd* warm_x = nullptr;
-  const Eigen::VectorXd* warm_y = nullptr;
-  const Eigen::VectorXd* warm_z = nullptr;
+  const qp::Vector* warm_x = nullptr;
+  const qp::Vector* warm_y = nullptr;
+  const qp::Vector* warm_z = nullptr;
   // A guess of the optimum (x, y, z; null: none), tried before any solve by
   // qp::polish_guess, which takes it only when the active set it names
   // gives a point that meets every constraint and dual sign exactly (then
@@ -182,7 +183,9 @@ struct StageQpOptions {
 // first need. Each solve is logged to `log` (when set) and counted: the
 // return value is the number of QPs solved, which the stage adds to the
 // frame statistics. `result` is the last solve's, except that a fallback
-// that fails without proving infeasibility leaves the solver's.
+// that fails without proving infeasibility leaves the solver's; its
+// storage is reused, so a stage that keeps its Result from QP to QP stops
+// allocating for it once it has met the largest.
 int solve_stage_qp(qp::Solver& solver, std::unique_ptr<qp::Solver>& fallback, QpLog* log,
                    const qp::Problem& problem, const StageQpOptions& options, qp::Result& result);
 
