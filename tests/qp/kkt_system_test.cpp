@@ -29,7 +29,7 @@ TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
   p_entries.emplace_back(3, 7, 1e-10);
   EigenSparse p_built(n, n);
   p_built.setFromTriplets(p_entries.begin(), p_entries.end());
-  const SparseMatrix P = p_built;
+  const SparseMatrix P(p_built);
   // A: rows of mixed scale that cover the directions without curvature.
   std::vector<Eigen::Triplet<double>> a_entries;
   for (int i = 0; i < m; ++i)
@@ -39,7 +39,7 @@ TEST_P(KktSystemForms, RefinementReachesItsToleranceOnAnIllConditionedSystem) {
   a_entries.emplace_back(1, 6, -1.0);
   EigenSparse a_built(m, n);
   a_built.setFromTriplets(a_entries.begin(), a_entries.end());
-  const SparseMatrix A = a_built;
+  const SparseMatrix A(a_built);
   // Diagonals as near the optimum: z/s of active bounds huge, of inactive
   // ones tiny; E = s/z tiny on active rows, huge on inactive ones, 0 on an
   // equality.
@@ -95,8 +95,8 @@ TEST_P(KktSystemForms, KeepsTheAnalysisWhileThePatternHolds) {
   a_built.insert(0, 2) = -1.0;
   a_built.insert(1, 1) = 3.0;
   a_built.insert(1, 2) = 1.0;
-  const SparseMatrix P = p_built;
-  SparseMatrix A = a_built;
+  const SparseMatrix P(p_built);
+  SparseMatrix A(a_built);
   KktSystem kkt;
   kkt.setup(P, A, GetParam());
   A.coeffRef(1, 2) = 4.0;  // new values, same pattern

@@ -120,7 +120,7 @@ TEST(SparseMatrix, BuiltInPlaceEqualsEigens) {
 }
 
 TEST(SparseMatrix, KeepsItsArraysAndCopiesDeeply) {
-  SparseMatrix m = eigen_example();
+  SparseMatrix m(eigen_example());
   expect_equal(m, eigen_example());
   const int* outer = m.outerIndexPtr();
   const double* values = m.valuePtr();
@@ -138,15 +138,41 @@ TEST(SparseMatrix, KeepsItsArraysAndCopiesDeeply) {
   copy.valuePtr()[0] = 100.0;
   expect_equal(m, eigen_example());
 
-  SparseMatrix other = small;
+  SparseMatrix other(small);
   swap(m, other);
   expect_equal(m, small);
   expect_equal(other, eigen_example());
   EXPECT_EQ(other.valuePtr(), values);
 
   // From an expression: the transpose, as the Clp backend reads P.
-  const SparseMatrix transposed = eigen_example().transpose();
+  const SparseMatrix transposed(eigen_example().transpose());
   expect_equal(transposed, EigenSparse(eigen_example().transpose()));
+}
+
+TEST(SparseMatrix, AMovedFromMatrixIsAnEmptyOne) {
+  SparseMatrix m(eigen_example());
+  SparseMatrix taken(std::move(m));
+  expect_equal(taken, eigen_example());
+  // NOLINTNEXTLINE(bugprone-use-after-move): what a moved-from matrix is, is the point
+  const SparseMatrix copy(m);
+  EXPECT_EQ(copy.rows(), 0);
+  EXPECT_EQ(copy.cols(), 0);
+  EXPECT_EQ(copy.nonZeros(), 0);
+  m.finish();
+  EXPECT_EQ(m.nonZeros(), 0);
+  m = eigen_example();
+  expect_equal(m, eigen_example());
+}
+
+TEST(Vector, AnExpressionOfItselfMayGrowIt) {
+  // v = M v with M taller than v: the product reads v's old buffer while
+  // the new one is filled, as it would with a VectorXd.
+  Vector v(Eigen::Vector2d(1.0, 2.0));
+  Eigen::MatrixXd tall(5, 2);
+  tall << 1, 0, 0, 1, 1, 1, 2, 0, 0, 3;
+  const Eigen::VectorXd expected = tall * Eigen::Vector2d(1.0, 2.0);
+  v = tall * v;
+  EXPECT_EQ(Eigen::VectorXd(v), expected);
 }
 
 }  // namespace

@@ -62,7 +62,7 @@ Result ClpSolver::solve_with(const Problem& problem, Algorithm algorithm) const 
   const int m = problem.num_constraints();
   const SparseMatrix& a = problem.A;
   // Clp reads the lower triangle column by column: the transpose of our upper one.
-  const SparseMatrix lower = problem.P.transpose();
+  const EigenSparse lower = problem.P.transpose();
 
   ClpSimplex model;
   model.setLogLevel(settings.verbose ? 1 : 0);

@@ -52,6 +52,10 @@ SparseView NormalEquations::matrix() const {
   return {n_, n_, outer_[at(n_)], outer_.data(), inner_.data(), values_.data()};
 }
 
+cholmod_sparse NormalEquations::cholmod_matrix() {
+  return upper_triangle_view(n_, outer_.data(), inner_.data(), values_.data());
+}
+
 bool NormalEquations::setup(const SparseMatrix& P, const SparseMatrix& A, bool reuse) {
   P_ = &P;
   A_ = &A;
@@ -166,9 +170,9 @@ void NormalEquations::analyse(const SparseMatrix& P) {
     entries_of_l += count;
     flops += count * count;
   }
-  supernodal_ = flops >= kSupernodalSwitch * entries_of_l;
+  supernodal_ = n_ > 0 && flops >= kSupernodalSwitch * entries_of_l;
   if (supernodal_) {
-    cholmod_sparse view = upper_triangle_view(n_, outer_.data(), inner_.data(), values_.data());
+    cholmod_sparse view = cholmod_matrix();
     supernodal_factor_.analyse(&view, common_);
   }
   analysed_ = true;
@@ -186,14 +190,11 @@ bool NormalEquations::factorize(Eigen::Ref<const Eigen::VectorXd> dx, Eigen::Ref
   for (std::size_t k = 0; k < product_place_.size(); ++k)
     values[product_place_[k]] += w_[product_row_[k]] * product_[k];
   if (supernodal_) {
-    cholmod_sparse view = upper_triangle_view(n_, outer_.data(), inner_.data(), values_.data());
+    cholmod_sparse view = cholmod_matrix();
     return supernodal_factor_.factorize(&view);
   }
-  // N is positive definite: every pivot of its LDLᵀ positive and finite
-  // (what CHOLMOD's LLᵀ checked by its `minor`).
-  if (!ldlt_.factorize(matrix())) return false;
-  const std::vector<double>& d = ldlt_.diagonal();
-  return std::all_of(d.begin(), d.begin() + n_, [](double pivot) { return pivot > 0.0 && std::isfinite(pivot); });
+  // N is positive definite: every pivot of its LDLᵀ positive and finite.
+  return ldlt_.factorize(matrix(), /*positive_definite=*/true);
 }
 
 void NormalEquations::solve(const Eigen::Ref<const Eigen::VectorXd>& bx, const Eigen::Ref<const Eigen::VectorXd>& by,

@@ -30,14 +30,13 @@
 
 #include "oba/qp/amd_ordering.h"
 #include "oba/qp/problem.h"
-#include "oba/qp/solver.h"
+#include "oba/qp/storage.h"
 #include "oba/qp/row_compressed.h"
 #include "oba/qp/simplicial_ldlt.h"
 #include "oba/qp/supernodal_cholesky.h"
 
-#include <vector>
-
 #include <utility>
+#include <vector>
 
 struct cholmod_common_struct;
 
@@ -69,6 +68,8 @@ class NormalEquations {
  private:
   void analyse(const SparseMatrix& P);
   SparseView matrix() const;
+  // The same arrays as CHOLMOD reads them (the supernodal path).
+  cholmod_sparse_struct cholmod_matrix();
 
   const SparseMatrix* P_ = nullptr;
   const SparseMatrix* A_ = nullptr;

@@ -386,9 +386,9 @@ void write_qps(std::ostream& out, const Problem& p) {
   if (p.P.nonZeros() > 0) {
     out << "QUADOBJ\n";
     // The lower triangle column by column, i.e. the upper triangle row by row.
-    const SparseMatrix lower = p.P.transpose();
+    const EigenSparse lower = p.P.transpose();
     for (int j = 0; j < n; ++j)
-      for (SparseMatrix::InnerIterator it(lower, j); it; ++it)
+      for (EigenSparse::InnerIterator it(lower, j); it; ++it)
         out << ' ' << numbered('C', j, cw) << ' ' << numbered('C', static_cast<int>(it.row()), cw) << ' '
             << format(it.value()) << '\n';
   }

@@ -1,5 +1,7 @@
 #include "oba/qp/simplicial_ldlt.h"
 
+#include <cmath>
+
 namespace oba::qp {
 
 namespace {
@@ -36,7 +38,7 @@ void SimplicialLdlt::analyse(const SparseView& a) {
   pattern_.resize(at(n_));
 }
 
-bool SimplicialLdlt::factorize(const SparseView& a) {
+bool SimplicialLdlt::factorize(const SparseView& a, bool positive_definite) {
   // L's entries are sized here rather than by analyse(): a caller that
   // wants only the column counts (NormalEquations, choosing its supernodal
   // factorisation) does not grow them.
@@ -77,7 +79,7 @@ bool SimplicialLdlt::factorize(const SparseView& a) {
       ++count_[at(i)];
     }
     d_[at(k)] = d;
-    if (d == 0.0) return false;
+    if (d == 0.0 || (positive_definite && !(d > 0.0 && std::isfinite(d)))) return false;
   }
   return true;
 }

@@ -29,8 +29,11 @@ class SimplicialLdlt {
   /// (the storage of L itself is grown by the first factorize()).
   void analyse(const SparseView& a);
 
-  /// Factors `a` (the analysed pattern). Returns false at a zero pivot.
-  bool factorize(const SparseView& a);
+  /// Factors `a` (the analysed pattern). Returns false at a zero pivot,
+  /// or, when `positive_definite` says that `a` should be, at the first
+  /// pivot that is not positive and finite (no use finishing a factor that
+  /// will be rejected: the caller raises the regularisation and retries).
+  bool factorize(const SparseView& a, bool positive_definite = false);
 
   /// Solves L D Lᵀ x = b in place, after a factorisation that succeeded.
   void solve(Eigen::Ref<Eigen::VectorXd> x) const;

@@ -20,7 +20,7 @@
 #pragma once
 
 #include "oba/qp/problem.h"
-#include "oba/qp/solver.h"
+#include "oba/qp/storage.h"
 
 #include <vector>
 

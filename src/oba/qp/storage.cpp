@@ -23,7 +23,8 @@ T* grown(std::vector<T>& array, Eigen::Index n) {
 }  // namespace
 
 void SparseMatrix::seat(Eigen::Index rows, Eigen::Index cols, Eigen::Index nonzeros) {
-  new (static_cast<Base*>(this)) Base(rows, cols, nonzeros, outer_.data(), inner_.data(), values_.data());
+  int* outer = outer_.empty() ? &no_columns_ : outer_.data();
+  new (static_cast<Base*>(this)) Base(rows, cols, nonzeros, outer, inner_.data(), values_.data());
 }
 
 void SparseMatrix::reset(Eigen::Index rows, Eigen::Index cols, Eigen::Index capacity) {
@@ -34,16 +35,15 @@ void SparseMatrix::reset(Eigen::Index rows, Eigen::Index cols, Eigen::Index capa
   seat(rows, cols, 0);
 }
 
-void SparseMatrix::finish() { seat(rows(), cols(), outer_[static_cast<std::size_t>(cols())]); }
+void SparseMatrix::finish() { seat(rows(), cols(), outerIndexPtr()[cols()]); }
 
 SparseMatrix& SparseMatrix::assign(Eigen::Index rows, Eigen::Index cols, Eigen::Index nonzeros, const int* outer,
                                    const int* inner, const double* values) {
-  // Eigen's compressed matrices may start their first column past 0 (a
-  // block's map); the copy starts at 0.
-  const int first = outer[0];
-  std::transform(outer, outer + cols + 1, grown(outer_, cols + 1), [first](int k) { return k - first; });
-  std::copy_n(inner + first, nonzeros, grown(inner_, nonzeros));
-  std::copy_n(values + first, nonzeros, grown(values_, nonzeros));
+  // Every source is compressed from its first entry on (a SparseMatrix,
+  // or an EigenSparse made compressed by operator=).
+  std::copy_n(outer, cols + 1, grown(outer_, cols + 1));
+  std::copy_n(inner, nonzeros, grown(inner_, nonzeros));
+  std::copy_n(values, nonzeros, grown(values_, nonzeros));
   seat(rows, cols, nonzeros);
   return *this;
 }

@@ -14,9 +14,13 @@
 // * VectorView, carve and grown_head place the work vectors of a solver
 //   object in one buffer of its own.
 //
-// A view is pointed at its storage with placement new, which is Eigen's
-// documented way of changing a Map's array ("Changing the mapped array",
-// Eigen's Map class tutorial). Every vector's entries start at the start of
+// A view is pointed at its storage with placement new, Eigen's documented
+// way of changing a Map's array ("Changing the mapped array", Eigen's Map
+// class tutorial). Vector and SparseMatrix apply it to their Map base,
+// which the tutorial does not cover: the language allows a base subobject
+// to be replaced so only when the compiler's layout leaves it no tail
+// padding to reuse, which holds for GCC and Clang (tests/qp/storage_test.cpp
+// exercises every re-seat). Every vector's entries start at the start of
 // an Eigen-allocated buffer (or a whole number of cache lines into it), so
 // it is aligned as a VectorXd would be, and Eigen's vectorised reductions
 // sum its entries in the same order: the numbers are those of Eigen's own
@@ -47,6 +51,9 @@ using VectorView = Eigen::Map<Eigen::VectorXd>;
 /// grows. resize, setZero(n), setConstant(n, value) and assignment from an
 /// Eigen expression size it as they size a VectorXd (resize keeps no
 /// entries); copies copy the entries, moves and swaps exchange buffers.
+/// Everything else writes through the Map and does not resize: `noalias()`
+/// assignment, `+=`, the comma initialiser and functions taking
+/// `Eigen::Ref` need a vector of the right size already.
 class Vector : public VectorView {
  public:
   using Base = VectorView;
@@ -70,8 +77,17 @@ class Vector : public VectorView {
     swap(other);
     return *this;
   }
+  /// As VectorXd's: `v = M * v` is safe even when v grows, because a
+  /// growing vector is evaluated into its new buffer before the old one is
+  /// freed.
   template <typename Derived>
   Vector& operator=(const Eigen::DenseBase<Derived>& other) {
+    if (buffer_.size() < other.size()) {
+      Eigen::VectorXd grown = other;
+      buffer_.swap(grown);
+      new (static_cast<Base*>(this)) Base(buffer_.data(), buffer_.size());
+      return *this;
+    }
     resize(other.size());
     Base::operator=(other);
     return *this;
@@ -120,12 +136,17 @@ class SparseMatrix : public Eigen::Map<EigenSparse> {
  public:
   using Base = Eigen::Map<EigenSparse>;
 
-  SparseMatrix() : Base(0, 0, 0, nullptr, nullptr, nullptr) { reset(0, 0, 0); }
+  SparseMatrix() : Base(0, 0, 0, nullptr, nullptr, nullptr) { seat(0, 0, 0); }
   SparseMatrix(const SparseMatrix& other) : SparseMatrix() { *this = other; }
-  SparseMatrix(SparseMatrix&& other) noexcept : Base(0, 0, 0, nullptr, nullptr, nullptr) { swap(other); }
-  /// From any Eigen sparse expression, as EigenSparse's constructor.
+  SparseMatrix(SparseMatrix&& other) noexcept : Base(0, 0, 0, nullptr, nullptr, nullptr) {
+    seat(0, 0, 0);
+    swap(other);
+  }
+  /// From any Eigen sparse expression. Explicit, unlike EigenSparse's: a
+  /// temporary made to bind a `const SparseMatrix&` would leave a dangling
+  /// pointer in the objects that keep theirs (KktSystem, NormalEquations).
   template <typename Derived>
-  SparseMatrix(const Eigen::SparseMatrixBase<Derived>& other) : SparseMatrix() {  // NOLINT: implicit, as Eigen's
+  explicit SparseMatrix(const Eigen::SparseMatrixBase<Derived>& other) : SparseMatrix() {
     *this = other;
   }
 
@@ -160,6 +181,9 @@ class SparseMatrix : public Eigen::Map<EigenSparse> {
 
   std::vector<int> outer_, inner_;
   std::vector<double> values_;
+  // The column start of a matrix with no arrays yet (0×0, or moved from),
+  // so that outerIndexPtr()[0] is always there to read.
+  int no_columns_ = 0;
 };
 
 /// The first `n` entries of `buffer`, which grows (and only grows) to hold

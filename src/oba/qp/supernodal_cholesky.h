@@ -6,10 +6,11 @@
 // Why not CHOLMOD's numeric supernodal factorisation: it calls the system
 // BLAS, which is Debian's reference BLAS unless the machine was changed (a
 // tenth of Eigen's speed on these dense blocks), and it assembles on OpenMP
-// threads; its simplicial factorisation, which the normal equations used
-// before, does its work one scalar column at a time, which is what the
-// large fronts of a 3-D pile (a thousand cubes, the Hourglass's spheres)
-// make slow: there it took most of a frame (docs/qp.md).
+// threads. A simplicial factorisation (CHOLMOD's, or SimplicialLdlt, which
+// the normal equations use below the supernodal switch) does its work one
+// scalar column at a time, which is what the large fronts of a 3-D pile
+// (a thousand cubes, the Hourglass's spheres) make slow: there it took most
+// of a frame (docs/qp.md).
 //
 // The factorisation is left-looking: each supernode, in order, gathers the
 // updates of the earlier supernodes whose rows reach into its columns
