@@ -1,9 +1,11 @@
 // The numeric factorisation of position-update normal equations
 // N = P + I + AᵀWA (qp/normal_equations.h) on synthetic piles of cubes on a
 // cubic grid (tests/qp/synthetic_position_update.h), in AMD order: CHOLMOD's
-// simplicial LLᵀ, the library reference, against oba's supernodal LLᵀ
-// (qp/supernodal_cholesky.h) on the same symbolic analysis kept across
-// iterations, as the interior-point method keeps it. Counters: n, the
+// simplicial LLᵀ, the library reference, and oba's simplicial LDLᵀ
+// (qp/simplicial_ldlt.h, which the normal equations use below the switch),
+// against oba's supernodal LLᵀ (qp/supernodal_cholesky.h), each on its
+// symbolic analysis kept across iterations, as the interior-point method
+// keeps it. Counters: n, the
 // entries of the supernodal factor, and CHOLMOD's flops per entry of L,
 // the figure NormalEquations chooses between the two by (40 and above:
 // supernodal).
@@ -12,6 +14,7 @@
 #include "synthetic_position_update.h"
 
 #include "oba/qp/cholmod_view.h"
+#include "oba/qp/simplicial_ldlt.h"
 
 #include <benchmark/benchmark.h>
 
@@ -79,6 +82,21 @@ void BM_CholmodSimplicial(benchmark::State& state) {
   cholmod_free_factor(&factor, &common.c);
 }
 
+void BM_SimplicialLdlt(benchmark::State& state) {
+  const Sparse m = pile_normal_equations(static_cast<int>(state.range(0)));
+  const oba::qp::SparseView view(m.rows(), m.cols(), m.nonZeros(), m.outerIndexPtr(), m.innerIndexPtr(),
+                                 m.valuePtr());
+  oba::qp::SimplicialLdlt factor;
+  factor.analyse(view);
+  bool ok = true;
+  for (auto _ : state) {
+    ok = factor.factorize(view, /*positive_definite=*/true) && ok;
+    benchmark::DoNotOptimize(ok);
+  }
+  state.counters["n"] = static_cast<double>(m.rows());
+  if (!ok) state.SkipWithError("not positive definite");
+}
+
 void BM_Supernodal(benchmark::State& state) {
   Sparse m = pile_normal_equations(static_cast<int>(state.range(0)));
   cholmod_sparse a = upper_triangle_view(m);
@@ -95,9 +113,10 @@ void BM_Supernodal(benchmark::State& state) {
   if (!ok) state.SkipWithError("not positive definite");
 }
 
-// 27 cubes (3 × 3 × 3) to 1000 (10 × 10 × 10).
-BENCHMARK(BM_CholmodSimplicial)->Arg(27)->Arg(125)->Arg(343)->Arg(1000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Supernodal)->Arg(27)->Arg(125)->Arg(343)->Arg(1000)->Unit(benchmark::kMillisecond);
+// 8 cubes (2 × 2 × 2) to 1000 (10 × 10 × 10).
+BENCHMARK(BM_CholmodSimplicial)->Arg(8)->Arg(27)->Arg(125)->Arg(343)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimplicialLdlt)->Arg(8)->Arg(27)->Arg(125)->Arg(343)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Supernodal)->Arg(8)->Arg(27)->Arg(125)->Arg(343)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
