@@ -70,8 +70,13 @@ def test_reset_and_state_reproduce_a_run_bit_for_bit():
     after = run(5)
     sim.state = restored
     assert sim.frame == 14
-    assert np.array_equal(run(5), after)
+    again = run(5)
+    sim.state = restored
+    assert np.array_equal(run(5), again)
     assert np.array_equal(restored.positions, mid.positions)
+    # The run that went on kept its warm starts (a restore drops them, as a
+    # resume does): the same frames to the stages' tolerance, not bit for bit.
+    assert np.abs(again - after).max() < 1e-9
 
 
 def test_write_that_makes_bodies_overlap_is_refused():
@@ -128,7 +133,7 @@ def test_state_hash_is_the_stats_column_and_the_commands():
     sim = oba.Simulation(stack())
     start = sim.state_hash()
     stats = sim.step(30)
-    assert sim.state_hash() == int(stats["state_hash"]) == 1657336935141425 != start
+    assert sim.state_hash() == int(stats["state_hash"]) == 7486067469528504 != start
     assert sim.state_hash() == int(sim.stats_history["state_hash"][-1])
     sim.reset()
     assert sim.state_hash() == start

@@ -419,7 +419,9 @@ const std::vector<int>& Simulation::merge_islands() {
   if (!merged) return dirty_;
   wake_linked_groups();
   // The new islands: one that is an old island unchanged keeps its worker
-  // and its result; the others start again from the frame's start poses.
+  // and its result; the others are solved again, from the poses their parts
+  // reached (update_positions), by the worker of their largest part, whose
+  // last QP's duals (pair_warm_start.h) are the guess for most of their pairs.
   std::vector<int>& before = owner_before_merge_;
   before = owner_;
   island_sizes_before_merge_.resize(islands_.size());
@@ -436,21 +438,26 @@ const std::vector<int>& Simulation::merge_islands() {
                       std::all_of(bodies.begin(), bodies.end(), was_in_j);
     if (same) {
       workers_[k] = std::move(workers_before_merge_[static_cast<size_t>(j)]);
-    } else {
-      dirty_.push_back(static_cast<int>(k));
+      continue;
     }
+    dirty_.push_back(static_cast<int>(k));
+    // Each old island lies in one new island, so its worker is free here.
+    int largest = -1;
+    for (int b : bodies) {
+      const int part = before[static_cast<size_t>(b)];
+      if (part >= 0 && (largest < 0 || island_sizes_before_merge_[static_cast<size_t>(part)] >
+                                           island_sizes_before_merge_[static_cast<size_t>(largest)])) {
+        largest = part;
+      }
+    }
+    if (largest >= 0) workers_[k] = std::move(workers_before_merge_[static_cast<size_t>(largest)]);
   }
   for (std::unique_ptr<Worker>& w : workers_before_merge_) {
     if (w != nullptr) spare_.push_back(std::move(w));
   }
   workers_before_merge_.clear();
   for (int k : dirty_) {
-    workers_[static_cast<size_t>(k)] = take_worker();
-    for (int b : islands_[static_cast<size_t>(k)].bodies) {
-      Body& body = world_.bodies[static_cast<size_t>(b)];
-      body.x = start_poses_[static_cast<size_t>(b)].position;
-      body.q = start_poses_[static_cast<size_t>(b)].orientation;
-    }
+    if (workers_[static_cast<size_t>(k)] == nullptr) workers_[static_cast<size_t>(k)] = take_worker();
   }
   for (size_t k = 0; k < islands_.size(); ++k) {
     for (int b : islands_[k].bodies) owner_[static_cast<size_t>(b)] = static_cast<int>(k);
@@ -533,7 +540,30 @@ void Simulation::update_positions(FrameStats& stats) {
   for (;;) {
     const std::vector<int>& again = merge_islands();
     if (again.empty()) break;
+    // A merged island starts from where its parts' runs left its bodies:
+    // most of them are at a local minimum already and only the pairs
+    // between the parts are new, where a start from the frame's start poses
+    // repeats the parts' whole loops (a 1000-cube pile that a falling cube
+    // joins: twice the frame). Those poses may overlap across the parts,
+    // which the loop resolves as it resolves a linearisation's overlap
+    // (section 3.1.3); a run that ends otherwise than converged, or with a
+    // warning, is run again from the frame's start poses, the start that
+    // every island of the frame has.
     solve_positions(again, stats);
+    restart_.clear();
+    for (int k : again) {
+      const PositionUpdateStats& p = workers_[static_cast<size_t>(k)]->position_stats;
+      if (p.hit_iteration_cap || p.elastic || p.warnings > 0) restart_.push_back(k);
+    }
+    if (restart_.empty()) continue;
+    for (int k : restart_) {
+      for (int b : islands_[static_cast<size_t>(k)].bodies) {
+        Body& body = world_.bodies[static_cast<size_t>(b)];
+        body.x = start_poses_[static_cast<size_t>(b)].position;
+        body.q = start_poses_[static_cast<size_t>(b)].orientation;
+      }
+    }
+    solve_positions(restart_, stats);
   }
 }
 

@@ -12,7 +12,7 @@
 // The stages run per island (islands.h), on as many threads as
 // SolverSettings::threads, each island with its own stage objects; islands
 // whose bodies came within reach of each other during the position loop are
-// merged and solved again from the frame's start poses; islands at rest
+// merged and solved again from the poses they reached; islands at rest
 // sleep (docs/frame-loop.md).
 #pragma once
 
@@ -94,7 +94,7 @@ class Simulation {
   void wake_all();
   // Wakes every sleeping body whose group (groups_) holds an awake one.
   void wake_linked_groups();
-  // The position update of the islands `which`, each from the frame's start poses.
+  // The position update of the islands `which`, each from its bodies' present poses.
   void solve_positions(std::span<const int> which, FrameStats& stats);
   // Merges the islands (and wakes the sleeping ones) that came closer than
   // the close distance during the position updates; returns the islands to
@@ -157,7 +157,7 @@ class Simulation {
   std::vector<size_t> island_sizes_before_merge_;
   std::vector<std::unique_ptr<Worker>> workers_before_merge_;
   std::vector<int> lend_owner_;  // per body: the island that borrows its pairs' caches (lend_caches)
-  std::vector<int> all_islands_, dirty_;
+  std::vector<int> all_islands_, dirty_, restart_;
   std::vector<int> link_scope_;  // the bodies of links_'s broad phase
   std::vector<Pose> poses_, start_poses_;
   std::vector<BodyReach> reach_;
