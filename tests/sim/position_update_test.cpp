@@ -177,6 +177,42 @@ TEST(PositionUpdate, CrushedBodySurvivesWithAWarning) {
   EXPECT_LT(std::abs(w.bodies[box].x.x()), 0.1);  // squeezed symmetrically, not shot out
 }
 
+// A merged island's run starts from poses that may overlap across its parts
+// (docs/frame-loop.md): the loop resolves that overlap as it resolves a
+// linearisation's, and a run stopped before it could says so, which sends
+// the frame back to its start poses.
+TEST(PositionUpdate, AnOverlappingStartIsResolvedOrReportedAsLeft) {
+  World w = test::empty_world(Vec3::Zero());
+  test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.47, 0, 0));
+  test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.47, 0.1, 0.05),
+                Quat(Eigen::AngleAxisd(0.35, Vec3(0.2, 0.3, 1.0).normalized())));
+  ASSERT_FALSE(collision::find_overlaps(w, 1e-3).empty());
+  const World start = w;
+  const PositionTargets t = targets_at_current(w);
+  PositionUpdate update(qp::Backend::Oba);
+  const PositionUpdateStats resolved = update.run(w, t);
+  EXPECT_FALSE(resolved.hit_iteration_cap);
+  EXPECT_FALSE(resolved.overlap_left);
+  EXPECT_TRUE(collision::find_overlaps(w, 1e-6).empty());
+
+  w = start;
+  w.settings.solver.max_position_iterations = 0;
+  const PositionUpdateStats stopped = update.run(w, t);
+  EXPECT_TRUE(stopped.hit_iteration_cap);
+  EXPECT_TRUE(stopped.overlap_left);
+
+  // From poses that overlap nowhere, a run at its cap never leaves one.
+  w = start;
+  w.bodies[1].x.x() = 1.2;
+  w.settings.solver.max_position_iterations = 1;
+  PositionTargets pressed = targets_at_current(w);
+  pressed.pose[1].position.x() = 0.0;
+  const PositionUpdateStats capped = update.run(w, pressed);
+  EXPECT_TRUE(capped.hit_iteration_cap);
+  EXPECT_FALSE(capped.overlap_left);
+  EXPECT_TRUE(collision::find_overlaps(w, 1e-6).empty());
+}
+
 TEST(PositionUpdate, AnimatedPaddlePushesBoxesWithoutOverlap) {
   World w = test::empty_world();
   const int floor = test::add_box(w, Vec3(10, 10, 0.5), Vec3(0, 0, -0.5));

@@ -447,6 +447,7 @@ PositionUpdateStats PositionUpdate::finish(World& world, const PositionTargets& 
     }
   }
   stats.elastic = loop.elastic;
+  stats.overlap_left = loop.excess > 0.0;
   stats.close_pairs = static_cast<int>(pairs_.size());
   for (const ClosePair& p : pairs_) {
     stats.critical_vertices += static_cast<int>(p.critical_a.size() + p.critical_b.size());

@@ -76,6 +76,9 @@ struct PositionUpdateStats {
   int warnings = 0;          // iteration cap hit, elastic fallback, solver trouble
   bool hit_iteration_cap = false;
   bool elastic = false;
+  // The final poses overlap beyond the tolerance: only after the iteration
+  // cap or a failed elastic QP from a start that overlapped already.
+  bool overlap_left = false;
   double max_overlap = 0.0;  // deepest remaining overlap over the close pairs, m
   double objective = 0.0;    // (5) or (6) at the final positions
 };

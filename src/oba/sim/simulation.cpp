@@ -546,14 +546,15 @@ void Simulation::update_positions(FrameStats& stats) {
     // repeats the parts' whole loops (a 1000-cube pile that a falling cube
     // joins: twice the frame). Those poses may overlap across the parts,
     // which the loop resolves as it resolves a linearisation's overlap
-    // (section 3.1.3); a run that ends otherwise than converged, or with a
-    // warning, is run again from the frame's start poses, the start that
-    // every island of the frame has.
+    // (section 3.1.3). A run that still leaves an overlap (at its
+    // iteration cap, or after a failed elastic QP) is run again from the
+    // frame's start poses, which overlap nowhere, so that its run ends
+    // without overlap even at the cap: the loop keeps its least overlapping
+    // iterate, the start at worst.
     solve_positions(again, stats);
     restart_.clear();
     for (int k : again) {
-      const PositionUpdateStats& p = workers_[static_cast<size_t>(k)]->position_stats;
-      if (p.hit_iteration_cap || p.elastic || p.warnings > 0) restart_.push_back(k);
+      if (workers_[static_cast<size_t>(k)]->position_stats.overlap_left) restart_.push_back(k);
     }
     if (restart_.empty()) continue;
     for (int k : restart_) {
