@@ -88,6 +88,23 @@ TEST_P(PaperScenes, RunsAFewFramesWithoutOverlap) {
 INSTANTIATE_TEST_SUITE_P(Table2, PaperScenes, ::testing::ValuesIn(kScenes),
                          [](const ::testing::TestParamInfo<PaperScene>& p) { return std::string(p.param.file); });
 
+// A runaway frame of the past: in Cubejam's frame 7 the position loop
+// alternated between two iterates, each overlapping by 0.1 mm after the
+// other's turn, until its cap of 50 QPs (1.25 s, 20× the scene's median
+// frame). Each vertex row now keeps the margin of its body's last turn
+// (position_qp.cpp), and no frame of the first ten reaches the cap.
+TEST(PaperScenes, CubejamsFirstFramesConvergeBeforeTheLoopsCap) {
+  World world = load("cubejam");
+  ASSERT_FALSE(world.bodies.empty());
+  Simulation sim(world);
+  for (int f = 1; f <= 10; ++f) {
+    const FrameStats s = sim.step();
+    EXPECT_LT(s.position_iterations, world.settings.solver.max_position_iterations) << "frame " << f;
+    EXPECT_EQ(s.warnings, 0) << "frame " << f;
+  }
+  EXPECT_TRUE(collision::find_overlaps(world, 1e-6).empty());
+}
+
 TEST(PaperScenes, HybridAsksForOneBouncePerPair) {
   const World world = load("hybrid");
   EXPECT_EQ(world.settings.solver.hybrid_max_collisions, 1);

@@ -1,6 +1,7 @@
 #include "oba/collision/close_pairs.h"
 
 #include <algorithm>
+#include <iterator>
 
 namespace oba::collision {
 
@@ -66,11 +67,13 @@ void CollisionDetector::lend_caches(std::span<const int> owner, std::span<Collis
 }
 
 void CollisionDetector::take_caches(CollisionDetector& from) {
-  const size_t middle = entries_.size();
-  entries_.insert(entries_.end(), from.entries_.begin(), from.entries_.end());
+  // Merged through next_, whose storage is kept: std::inplace_merge takes a
+  // temporary buffer from the heap at each call.
+  next_.clear();
+  std::merge(entries_.begin(), entries_.end(), from.entries_.begin(), from.entries_.end(), std::back_inserter(next_),
+             [](const Entry& x, const Entry& y) { return x.pair < y.pair; });
   from.entries_.clear();
-  std::inplace_merge(entries_.begin(), entries_.begin() + static_cast<std::ptrdiff_t>(middle), entries_.end(),
-                     [](const Entry& x, const Entry& y) { return x.pair < y.pair; });
+  std::swap(entries_, next_);
 }
 
 const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& world) {

@@ -54,9 +54,10 @@ Vec3 critical_vertex_point(const World& world, int body, int part, int vertex, c
 }
 
 void PositionQp::build(const World& world, const PositionTargets& targets, std::span<const ClosePair> pairs,
-                       std::span<const Joint> joints,
-                       bool elastic, qp::Problem& out) {
+                       std::span<const Joint> joints, std::span<const double> last_turns, bool elastic,
+                       qp::Problem& out) {
   builder_.clear();
+  last_turns_ = last_turns;
   vertex_rows_ = 0;
   const SolverSettings& s = world.settings.solver;
   const double bound = s.rotation_bound;
@@ -183,6 +184,7 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
   }
   add_curvature(world, pairs);
   builder_.build(out);
+  last_turns_ = {};
 }
 
 void PositionQp::read_loads(Eigen::Ref<const Eigen::VectorXd> y, std::span<ClosePair> pairs) const {
@@ -280,8 +282,23 @@ void PositionQp::add_vertex_row(const World& world, const ClosePair& pair, int p
                                 int body, const Vec3& q, bool side_a, int slack) {
   const collision::SeparatingPlane& plane = pair.plane;
   const Vec3 qt = q - origin;
+  // Rows (11)-(12) move the vertex by Δr × u, where the body's turn moves it
+  // by R(Δr) u − u, whose second-order part ½ Δr × (Δr × u) is at most
+  // ½ θ² |u| long (θ = |Δr|): the QP's point is feasible, the bodies at the
+  // next iterate may overlap by that much. The next QP then undoes it with a
+  // turn of the same size, which can overlap again: Cubejam's frame 7
+  // alternated between two iterates overlapping by 0.1 mm until the loop's
+  // cap of 50 QPs. Each row keeps the margin the body's last turn would need;
+  // the turns shrink as the loop converges, and the margins with them, so
+  // the loop's fixed point (no step, no margin) is unchanged.
+  double margin = 0.0;
+  if (!last_turns_.empty()) {
+    const double turn = last_turns_[static_cast<size_t>(body)];
+    margin = 0.5 * turn * turn * (q - world.bodies[static_cast<size_t>(body)].x).norm();
+  }
   const double rhs = -plane.n.dot(qt);
-  const int row = side_a ? builder_.add_row(-qp::kInfinity, rhs) : builder_.add_row(rhs, qp::kInfinity);
+  const int row =
+      side_a ? builder_.add_row(-qp::kInfinity, rhs - margin) : builder_.add_row(rhs + margin, qp::kInfinity);
   const int v = layout_.body_var[static_cast<size_t>(body)];
   if (v >= 0) {
     for (int k = 0; k < 3; ++k) builder_.add_coefficient(row, v + k, plane.n[k]);

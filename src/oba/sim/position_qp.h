@@ -43,9 +43,12 @@ struct PositionTargets {
 class PositionQp {
  public:
   // Builds the QP at the bodies' current poses in `world`, with the rows of
-  // `joints` (the world's, or an island's: sim/islands.h).
+  // `joints` (the world's, or an island's: sim/islands.h). `last_turns`
+  // holds, per body, the angle it turned by in the loop's last step (empty,
+  // or zeros, before the first): each vertex row keeps the margin that
+  // turn's second-order motion of the vertex would need (position_qp.cpp).
   void build(const World& world, const PositionTargets& targets, std::span<const ClosePair> pairs,
-             std::span<const Joint> joints, bool elastic, qp::Problem& out);
+             std::span<const Joint> joints, std::span<const double> last_turns, bool elastic, qp::Problem& out);
 
   // Variable index of Δx of body b, or -1 if it has none: static, animated,
   // or constrained by nothing.
@@ -87,6 +90,7 @@ class PositionQp {
   qp::ProblemBuilder builder_;
   Layout layout_;
   std::vector<double> press_;  // per body, Σ load/D of its curved pairs
+  std::span<const double> last_turns_;  // build's, while it runs
   int vertex_rows_ = 0;
 };
 

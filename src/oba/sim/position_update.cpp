@@ -101,6 +101,7 @@ struct PositionUpdate::Loop {
   std::vector<Pose> best;
   double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
   double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
+  std::vector<double> last_turns;  // per body: the angle of its last step (PositionQp::build)
   qp::Result result;        // the present QP's, swapped with last_result on a step
   qp::Result last_result;   // the last successful QP and its layout, for polish_guess
   PositionQp::Layout last_layout;
@@ -111,6 +112,7 @@ struct PositionUpdate::Loop {
     stats = {};
     history.clear();
     reach.assign(bodies, BodyReach{});  // zero for the bodies outside the run
+    last_turns.assign(bodies, 0.0);
     last_feasible = true;
     elastic = false;
     objective_before_step = std::numeric_limits<double>::infinity();
@@ -301,7 +303,7 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     }
     if (loop.stats.iterations >= s.max_position_iterations) break;
 
-    qp_builder_.build(world, targets, pairs_, joints_, loop.elastic, problem_);
+    qp_builder_.build(world, targets, pairs_, joints_, loop.last_turns, loop.elastic, problem_);
     if (problem_.num_variables() == 0) {
       // Nothing constrains any body: every one goes to its target.
       apply_step(world, targets, Eigen::VectorXd());
@@ -404,6 +406,10 @@ void PositionUpdate::take_step(World& world, const PositionTargets& targets, qp:
   loop.last_layout = qp_builder_.layout();
   loop.history.push(world, bodies_);
   apply_step(world, targets, loop.last_result.x);
+  for (int body : bodies_) {
+    const int vr = qp_builder_.turn_variable(body);
+    loop.last_turns[static_cast<size_t>(body)] = vr < 0 ? 0.0 : loop.last_result.x.segment<3>(vr).norm();
+  }
   loop.objective_before_step = objective_now;
   loop.last_feasible = true;
 }
@@ -415,8 +421,9 @@ bool PositionUpdate::feasible_point(const qp::Problem& problem, const qp::Result
 }
 
 bool PositionUpdate::roll_back(World& world, Loop& loop) const {
-  // Infeasible: roll back one iterate, keeping S and C.
+  // Infeasible: roll back one iterate, keeping S and C (and no step's margin).
   loop.last_feasible = false;
+  for (int body : bodies_) loop.last_turns[static_cast<size_t>(body)] = 0.0;
   if (!loop.history.empty()) {
     restore(world, bodies_, loop.history.back());
     loop.history.pop_back();
