@@ -138,6 +138,26 @@ TEST(PositionUpdate, InfeasibleQpRollsBackAndStillConverges) {
   EXPECT_NEAR(w.bodies[b].x.x(), 0.5, 1e-6);
 }
 
+// An infeasible QP after a step that turned a body is first solved again at
+// the same iterate without the turn margins (position_qp.cpp), which only
+// make rows stricter: no iterate is rolled back for it.
+TEST(PositionUpdate, InfeasibleQpWithTurnMarginsIsSolvedAgainWithoutThem) {
+  World w = test::empty_world(Vec3::Zero());
+  const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));
+  const int b = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.75, 0.2, 0),
+                              Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ())));
+  PositionTargets t = targets_at_current(w);
+  t.pose[a].position = Vec3::Zero();
+  t.pose[b].position = Vec3::Zero();
+  w.settings.solver.active_set_guess = false;
+  PositionUpdate update(std::make_unique<FailingSolver>(2));
+  const PositionUpdateStats stats = update.run(w, t);
+  EXPECT_EQ(stats.rollbacks, 0);
+  EXPECT_FALSE(stats.elastic);
+  EXPECT_FALSE(stats.hit_iteration_cap);
+  EXPECT_TRUE(collision::find_overlaps(w, 1e-6).empty());
+}
+
 TEST(PositionUpdate, InfeasibleFirstQpFallsBackToTheElasticForm) {
   World w = test::empty_world(Vec3::Zero());
   const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));

@@ -23,8 +23,9 @@
 //
 // The elastic form adds one slack s ≥ 0 per non-overlap row, with a steep
 // cost, so that it is always feasible: it is the last resort of the rollback
-// when even the frame's starting positions give an infeasible QP (a body
-// crushed between animated walls), and finds the least-overlapping positions.
+// when even the run's starting positions give an infeasible QP (a body
+// crushed between animated walls, or a merged island that starts
+// overlapping), and finds the least-overlapping positions.
 #pragma once
 
 #include <span>

@@ -20,6 +20,11 @@ constexpr double kObjectiveFloor = 1e-14;
 // keeps its far end within n/10 of that tolerance of where it should be.
 constexpr double kJointTolerance = 0.1;
 
+// A turn below this (rad) gives margins under 1e-12 of a body's size, too
+// small to make a QP infeasible: an infeasible QP goes straight to the
+// rollback (drop_margins).
+constexpr double kNegligibleTurn = 1e-6;
+
 // The relative duality gap a stalled position QP may keep (stage_qp.h).
 constexpr double kStalledGap = 1e-6;
 
@@ -325,6 +330,12 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       take_step(world, targets, result, objective_now, loop);
       continue;
     }
+    // The turn margins make rows stricter: they may close a tight jam that
+    // the rows alone leave open. Before an infeasibility pops an iterate,
+    // the QP is solved again where it is without them; popping straight
+    // away would re-solve the earlier iterate without margins, take the
+    // same step and meet the same QP again.
+    if (drop_margins(loop)) continue;
     if (!roll_back(world, loop)) break;
   }
   PositionUpdateStats stats = finish(world, targets, converged, loop);
@@ -420,10 +431,21 @@ bool PositionUpdate::feasible_point(const qp::Problem& problem, const qp::Result
   return r.primal_relative <= qp::Settings().eps_primal;
 }
 
+bool PositionUpdate::drop_margins(Loop& loop) const {
+  bool any = false;
+  for (int body : bodies_) {
+    double& turn = loop.last_turns[static_cast<size_t>(body)];
+    any = any || turn > kNegligibleTurn;
+    turn = 0.0;
+  }
+  if (any) loop.last_feasible = false;
+  return any;
+}
+
 bool PositionUpdate::roll_back(World& world, Loop& loop) const {
-  // Infeasible: roll back one iterate, keeping S and C (and no step's margin).
+  // Infeasible: roll back one iterate, keeping S and C (the turn margins
+  // are off: drop_margins came first).
   loop.last_feasible = false;
-  for (int body : bodies_) loop.last_turns[static_cast<size_t>(body)] = 0.0;
   if (!loop.history.empty()) {
     restore(world, bodies_, loop.history.back());
     loop.history.pop_back();
@@ -432,7 +454,7 @@ bool PositionUpdate::roll_back(World& world, Loop& loop) const {
     loop.elastic = true;
     ++loop.stats.warnings;
   } else {
-    return false;  // even the elastic QP failed: keep the frame's start
+    return false;  // even the elastic QP failed: keep the run's start
   }
   return true;
 }

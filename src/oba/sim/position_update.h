@@ -30,8 +30,10 @@
 //   after the stage-QP driver's retries is not infeasible: the loop steps
 //   to the solver's last iterate if that is feasible, else stops where it
 //   is, with a warning; it never rolls back or goes elastic for it.
-// - Rollback (after a proven infeasibility) pops one iterate; an infeasible QP at the frame's starting
-//   positions (possible only when animated bodies moved into others) switches
+// - Rollback (after a proven infeasibility, and the same QP without its turn
+//   margins) pops one iterate; an infeasible QP at the run's starting
+//   positions (when animated bodies moved into others, or where a merged
+//   island starts overlapping: docs/frame-loop.md) switches
 //   to the elastic QP, which trades overlap for distance at a steep price
 //   and always has a solution: a crushed body survives, overlapping as
 //   little as the QP can make it, with a warning.
@@ -76,8 +78,9 @@ struct PositionUpdateStats {
   int warnings = 0;          // iteration cap hit, elastic fallback, solver trouble
   bool hit_iteration_cap = false;
   bool elastic = false;
-  // The final poses overlap beyond the tolerance: only after the iteration
-  // cap or a failed elastic QP from a start that overlapped already.
+  // The final poses overlap beyond the tolerance, or leave a joint open
+  // beyond its tolerance: only after the iteration cap, a failed elastic QP
+  // or an unsolved QP, from a start that was so already.
   bool overlap_left = false;
   double max_overlap = 0.0;  // deepest remaining overlap over the close pairs, m
   double objective = 0.0;    // (5) or (6) at the final positions
@@ -159,6 +162,9 @@ class PositionUpdate {
   // may step to it and go on from the fresh geometry it finds there.
   // Otherwise the loop stops at the current iterate, its last feasible one.
   static bool feasible_point(const qp::Problem& problem, const qp::Result& result);
+  // After an infeasible QP built with turn margins: turns them off, to solve
+  // again at the same iterate; false when there were none.
+  bool drop_margins(Loop& loop) const;
   // After an infeasible QP: back one iterate, or on to the elastic QP; false when even that failed.
   bool roll_back(World& world, Loop& loop) const;
   // After the loop: the best iterate if it stopped at its cap, and the statistics.

@@ -550,11 +550,14 @@ void Simulation::update_positions(FrameStats& stats) {
     // iteration cap, or after a failed elastic QP) is run again from the
     // frame's start poses, which overlap nowhere, so that its run ends
     // without overlap even at the cap: the loop keeps its least overlapping
-    // iterate, the start at worst.
+    // iterate, the start at worst. So is one that went elastic: its
+    // overlapping start gave an infeasible QP with nothing to roll back to,
+    // which from the frame's start only animated bodies pressing in can do.
     solve_positions(again, stats);
     restart_.clear();
     for (int k : again) {
-      if (workers_[static_cast<size_t>(k)]->position_stats.overlap_left) restart_.push_back(k);
+      const PositionUpdateStats& p = workers_[static_cast<size_t>(k)]->position_stats;
+      if (p.overlap_left || p.elastic) restart_.push_back(k);
     }
     if (restart_.empty()) continue;
     for (int k : restart_) {
