@@ -122,17 +122,23 @@ class FailingSolver : public qp::Solver {
   std::unique_ptr<qp::Solver> inner_;
 };
 
+// Bodies 0 and 1 both want the origin; the solver reports its second QP
+// infeasible. Every QP goes to the solver (no guess), so that the second
+// one is the loop's.
+PositionUpdateStats press_together_with_a_failing_second_qp(World& w) {
+  PositionTargets t = targets_at_current(w);
+  t.pose[0].position = Vec3::Zero();
+  t.pose[1].position = Vec3::Zero();
+  w.settings.solver.active_set_guess = false;
+  PositionUpdate update(std::make_unique<FailingSolver>(2));
+  return update.run(w, t);
+}
+
 TEST(PositionUpdate, InfeasibleQpRollsBackAndStillConverges) {
   World w = test::empty_world(Vec3::Zero());
   const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));
   const int b = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.6, 0, 0));
-  PositionTargets t = targets_at_current(w);
-  t.pose[a].position = Vec3::Zero();
-  t.pose[b].position = Vec3::Zero();
-  // Every QP goes to the solver, so that its second one fails.
-  w.settings.solver.active_set_guess = false;
-  PositionUpdate update(std::make_unique<FailingSolver>(2));
-  const PositionUpdateStats stats = update.run(w, t);
+  const PositionUpdateStats stats = press_together_with_a_failing_second_qp(w);
   EXPECT_EQ(stats.rollbacks, 1);
   EXPECT_NEAR(w.bodies[a].x.x(), -0.5, 1e-6);
   EXPECT_NEAR(w.bodies[b].x.x(), 0.5, 1e-6);
@@ -143,15 +149,9 @@ TEST(PositionUpdate, InfeasibleQpRollsBackAndStillConverges) {
 // make rows stricter: no iterate is rolled back for it.
 TEST(PositionUpdate, InfeasibleQpWithTurnMarginsIsSolvedAgainWithoutThem) {
   World w = test::empty_world(Vec3::Zero());
-  const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));
-  const int b = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.75, 0.2, 0),
-                              Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ())));
-  PositionTargets t = targets_at_current(w);
-  t.pose[a].position = Vec3::Zero();
-  t.pose[b].position = Vec3::Zero();
-  w.settings.solver.active_set_guess = false;
-  PositionUpdate update(std::make_unique<FailingSolver>(2));
-  const PositionUpdateStats stats = update.run(w, t);
+  test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(-0.6, 0, 0));
+  test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0.75, 0.2, 0), Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ())));
+  const PositionUpdateStats stats = press_together_with_a_failing_second_qp(w);
   EXPECT_EQ(stats.rollbacks, 0);
   EXPECT_FALSE(stats.elastic);
   EXPECT_FALSE(stats.hit_iteration_cap);
