@@ -290,11 +290,14 @@ void PositionQp::add_vertex_row(const World& world, const ClosePair& pair, int p
   // alternated between two iterates overlapping by 0.1 mm until the loop's
   // cap of 50 QPs. Each row keeps the margin the body's last turn would need;
   // the turns shrink as the loop converges, and the margins with them, so
-  // the loop's fixed point (no step, no margin) is unchanged.
+  // the loop's fixed point (no step, no margin) is unchanged. A body
+  // without Δr has not turned: its rows keep no margin.
+  const int vr = layout_.turn_var[static_cast<size_t>(body)];
+  const Vec3 u = q - world.bodies[static_cast<size_t>(body)].x;
   double margin = 0.0;
-  if (!last_turns_.empty()) {
+  if (vr >= 0 && !last_turns_.empty()) {
     const double turn = last_turns_[static_cast<size_t>(body)];
-    margin = 0.5 * turn * turn * (q - world.bodies[static_cast<size_t>(body)].x).norm();
+    margin = 0.5 * turn * turn * u.norm();
   }
   const double rhs = -plane.n.dot(qt);
   const int row =
@@ -303,9 +306,8 @@ void PositionQp::add_vertex_row(const World& world, const ClosePair& pair, int p
   if (v >= 0) {
     for (int k = 0; k < 3; ++k) builder_.add_coefficient(row, v + k, plane.n[k]);
   }
-  const int vr = layout_.turn_var[static_cast<size_t>(body)];
   if (vr >= 0) {
-    const Vec3 lever = plane.n.cross(q - world.bodies[static_cast<size_t>(body)].x);
+    const Vec3 lever = plane.n.cross(u);
     for (int k = 0; k < 3; ++k) builder_.add_coefficient(row, vr + k, -lever[k]);
   }
   builder_.add_coefficient(row, pair_var, pair.nx.dot(qt));
