@@ -17,7 +17,7 @@ function(oba_add_test name)
 endfunction()
 
 # One folder per layer (the world types are tested through geometry and
-# sim), then the paper's scenes, the command, the viewer and the Blender add-on.
-foreach(area geometry collision qp scene io sim scenes cli viewer blender)
+# sim), the public API, then the paper's scenes, the command, the viewer and the Blender add-on.
+foreach(area geometry collision qp scene io sim api scenes cli viewer blender)
   add_subdirectory(${area})
 endforeach()

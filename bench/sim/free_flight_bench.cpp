@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 namespace oba {
 namespace {
@@ -32,7 +32,7 @@ World flying_bodies(int count, bool tumbling) {
 void BM_FreeFlightFrame(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));
   World w = flying_bodies(count, state.range(1) != 0);
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (auto _ : state) {
     FrameStats s = sim.step();
     benchmark::DoNotOptimize(s);

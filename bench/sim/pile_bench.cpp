@@ -1,6 +1,6 @@
 // Frames of piled bodies (issues #5 and #6): cubes and spheres dropped into a
 // static container, settled (not timed), then a few frames of
-// Simulation::step timed. An iteration is one frame, so Google Benchmark's CPU
+// FrameLoop::step timed. An iteration is one frame, so Google Benchmark's CPU
 // time is the processor time per frame, which the other processes on a
 // shared machine do not inflate. The counters, averaged per frame:
 //
@@ -24,7 +24,7 @@
 #include <string>
 
 #include "oba/scene/scene_loader.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 namespace oba {
 namespace {
@@ -98,7 +98,7 @@ World sphere_pile(int count) {
 
 // Runs `settle` frames untimed, then times one frame per iteration.
 void time_frames(benchmark::State& state, World& w, int settle) {
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 0; f < settle; ++f) sim.step();
   double close_pairs = 0, contacts = 0, qps = 0, position_qps = 0, warnings = 0;
   double position = 0, momentum = 0, acceleration = 0, whole = 0;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <optional>
+#include <set>
 
 #include "bindings.h"
 #include "oba/scene/diagnostics.h"
@@ -15,36 +16,54 @@ namespace py = pybind11;
 namespace oba::python {
 namespace {
 
-// The JSON pointer of the first number in `value` that is not finite, or
-// nothing. JSON cannot hold one, so the dict is checked before it is
-// written, to report it where the loader would report any bad value.
-std::optional<std::string> non_finite(const py::handle& value, const std::string& pointer) {
+// `value` with each number that is not finite replaced by None, its JSON
+// pointer kept in `found`: JSON cannot hold one, so the loader is given a
+// null there and its "got null" is reported as what it is.
+py::object without_non_finite(const py::handle& value, const std::string& pointer, std::set<std::string>& found) {
   if (py::isinstance<py::float_>(value)) {
-    if (!std::isfinite(value.cast<double>())) return pointer;
-  } else if (py::isinstance<py::dict>(value)) {
-    for (auto [k, v] : value.cast<py::dict>()) {
-      if (auto p = non_finite(v, scene::child_pointer(pointer, py::str(k).cast<std::string>()))) return p;
-    }
-  } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-    size_t i = 0;
-    for (const py::handle& v : value) {
-      if (auto p = non_finite(v, scene::child_pointer(pointer, i++))) return p;
-    }
-  } else if (py::hasattr(value, "tolist")) {
-    return non_finite(value.attr("tolist")(), pointer);
+    if (std::isfinite(value.cast<double>())) return py::reinterpret_borrow<py::object>(value);
+    found.insert(pointer);
+    return py::none();
   }
-  return std::nullopt;
+  if (py::isinstance<py::dict>(value)) {
+    py::dict copy;
+    for (auto [k, v] : value.cast<py::dict>()) {
+      copy[k] = without_non_finite(v, scene::child_pointer(pointer, py::str(k).cast<std::string>()), found);
+    }
+    return copy;
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    py::list copy;
+    size_t i = 0;
+    for (const py::handle& v : value) copy.append(without_non_finite(v, scene::child_pointer(pointer, i++), found));
+    return copy;
+  }
+  if (py::hasattr(value, "tolist")) return without_non_finite(value.attr("tolist")(), pointer, found);
+  return py::reinterpret_borrow<py::object>(value);
 }
 
-// The scene dict as JSON text; NumPy arrays and scalars become lists and numbers.
-std::string dict_to_json(const py::dict& scene, const std::string& name) {
-  if (auto p = non_finite(scene, "")) throw SceneError(name + ":" + *p + ": must be finite");
+// The scene dict as JSON text; NumPy arrays and scalars become lists and
+// numbers, numbers that are not finite null (their pointers in `found`).
+std::string dict_to_json(const py::dict& scene, std::set<std::string>& found) {
+  const py::object plain_scene = without_non_finite(scene, "", found);
   const py::cpp_function plain([](const py::handle& o) -> py::object {
     if (py::hasattr(o, "tolist")) return o.attr("tolist")();
     throw py::type_error("a scene holds numbers, strings, lists and dicts, not " +
                          py::str(py::type::handle_of(o).attr("__name__")).cast<std::string>());
   });
-  return py::module_::import("json").attr("dumps")(scene, py::arg("default") = plain).cast<std::string>();
+  return py::module_::import("json").attr("dumps")(plain_scene, py::arg("default") = plain).cast<std::string>();
+}
+
+// Every problem of a scene whose numbers at `found` were not finite: the
+// loader's, with its "got null" at those places said as "must be finite".
+std::string non_finite_message(const Error& error, const std::set<std::string>& found, const std::string& name) {
+  std::string message;
+  for (const Diagnostic& d : error.diagnostics) {
+    const bool was_non_finite = found.contains(d.pointer) && d.message.ends_with("got null");
+    if (!message.empty()) message += '\n';
+    message += name + ':' + (d.pointer.empty() ? "/" : d.pointer) + ": " + (was_non_finite ? "must be finite" : d.message);
+  }
+  return message;
 }
 
 // oba.SceneWarning, a UserWarning; made by bind_scene and kept to the end,
@@ -124,7 +143,13 @@ kept in ``warnings`` and issued as ``oba.SceneWarning`` on loading.
       .def_static(
           "from_dict",
           [](const py::dict& scene, const std::filesystem::path& base_dir, std::string name) {
-            std::string text = dict_to_json(scene, name);
+            std::set<std::string> non_finite;
+            std::string text = dict_to_json(scene, non_finite);
+            if (!non_finite.empty()) {
+              // Such a dict never loads; every problem is reported at once.
+              Result<LoadedScene> loaded = read_scene_text(text, base_dir, name);
+              if (!loaded.ok()) throw SceneError(non_finite_message(loaded.failure(), non_finite, name));
+            }
             Scene s = Scene::from_text(std::move(text), base_dir, std::move(name));
             warn(s);
             return s;

@@ -7,7 +7,7 @@
 // simulation started from it would (accelerations from its contacts, no warm
 // start), so what follows a write depends on the state alone. Writing a full
 // State goes on as `oba run --resume` from that checkpoint.
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -57,7 +57,7 @@ class PySimulation {
       if (!created.ok()) throw OutputError(created.error());
       outputs_.emplace(std::move(created).value());
     }
-    sim_ = std::make_unique<Simulation>(world_);
+    sim_ = std::make_unique<FrameLoop>(world_);
     initial_ = capture_checkpoint(world_);
   }
   PySimulation(const PySimulation&) = delete;
@@ -278,7 +278,7 @@ class PySimulation {
     }
   }
 
-  void restart() { sim_ = std::make_unique<Simulation>(world_); }
+  void restart() { sim_ = std::make_unique<FrameLoop>(world_); }
 
   // After a write that moved bodies: the library's check of a scene's start
   // (collision::find_overlaps at the contact tolerance, as the loader's); on
@@ -327,7 +327,7 @@ class PySimulation {
 
   World world_;
   std::optional<RunOutputs> outputs_;
-  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<FrameLoop> sim_;
   Checkpoint initial_;
   std::vector<StatsRow> history_;
   bool closed_ = false;

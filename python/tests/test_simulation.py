@@ -112,6 +112,16 @@ def test_scene_error_carries_the_json_pointer():
     scene["bodies"][1]["position"] = np.array([0.0, float("nan"), 1.0])
     with pytest.raises(oba.SceneError, match=r"^pile:/bodies/1/position/1: must be finite$"):
         oba.Scene.from_dict(scene, name="pile")
+    # A number that is not finite hides none of the dict's other problems.
+    scene["bodies"][2]["velocity"] = [0, float("inf"), "fast"]
+    del scene["bodies"][2]["material"]
+    with pytest.raises(oba.SceneError) as e:
+        oba.Scene.from_dict(scene, name="pile")
+    lines = str(e.value).splitlines()
+    assert "pile:/bodies/1/position/1: must be finite" in lines
+    assert "pile:/bodies/2/velocity/1: must be finite" in lines
+    assert any(line.startswith("pile:/bodies/2/velocity/2: must be a number") for line in lines)
+    assert any("material" in line for line in lines if line.startswith("pile:/bodies/2"))
     with pytest.raises(oba.SceneError, match="no such file"):
         oba.Scene.load(SCENES / "no-such-scene.json")
 

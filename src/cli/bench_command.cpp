@@ -26,7 +26,7 @@
 #include "data_dir.h"
 #include "interrupt.h"
 #include "oba/sim/qp_log.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "oba/util/result.h"
 #include "option_checks.h"
 #include "progress.h"
@@ -163,7 +163,7 @@ Result<int> hold_back(World& world, Release& r) {
 // places across the shaft and their poses, lifted or lowered together so that
 // the package's lowest point is 1 m above the highest dynamic body ("from a
 // small height"). The caches are dropped because bodies were added.
-void release_due(World& world, Simulation& sim, Release& r) {
+void release_due(World& world, FrameLoop& sim, Release& r) {
   if (r.next >= r.held.size() || world.frame % r.every != 0) return;
   double top = 0.0;
   for (const Body& b : world.bodies) {
@@ -222,7 +222,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
     std::fprintf(stderr, "oba bench: %s (%s), %d frames%s\n", m.scene.c_str(), path.c_str(), frames,
                  estimate ? (", about " + duration_text(*estimate)).c_str() : "");
   }
-  Simulation sim(world);
+  FrameLoop sim(world);
   QpLog log;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> qp_file(nullptr, &std::fclose);
   if (!opt.qp_log.empty()) {

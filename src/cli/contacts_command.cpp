@@ -12,7 +12,7 @@
 #include "interrupt.h"
 #include "option_checks.h"
 #include "oba/collision/contacts_report.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "progress.h"
 #include "scene_file.h"
 
@@ -38,7 +38,7 @@ int contacts(const ContactsOptions& opt) {
                  opt.frame, world.settings.frames, opt.scene.c_str(), world.settings.frames);
     return kExitUsage;
   }
-  Simulation sim(world);
+  FrameLoop sim(world);
   install_interrupt_handler();
   Progress progress(opt.frame, 0, opt.quiet || opt.frame == 0);
   for (int f = 0; f < opt.frame && !interrupt_requested(); ++f) {

@@ -24,7 +24,7 @@
 #include "oba/io/checkpoint.h"
 #include "oba/io/run_outputs.h"
 #include "oba/sim/qp_log.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "oba/world/state_hash.h"
 #include "option_checks.h"
 #include "progress.h"
@@ -111,7 +111,7 @@ int run(const RunOptions& opt) {
     outputs.emplace(std::move(created).value());
   }
 
-  Simulation sim(world);
+  FrameLoop sim(world);
   // After the constructor, whose starting accelerations the checkpoint replaces.
   if (checkpoint) {
     if (auto r = restore_checkpoint(*checkpoint, world); !r.ok()) return fail("resume", r.error(), kExitBadInput);

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 
 namespace oba {
@@ -114,13 +114,13 @@ TEST(Checkpoint, RestoredSimulationContinuesBitForBit) {
     if (b.is_dynamic()) b.l = Vec3(0.3, -0.2, 0.1);  // tumbling, so α and l matter
   }
   World copy = original;
-  Simulation sim(original);
+  FrameLoop sim(original);
   for (int f = 0; f < 6; ++f) sim.step();
   const Result<Checkpoint> c = parse_checkpoint(format_checkpoint(capture_checkpoint(original)));
   ASSERT_TRUE(c.ok()) << c.error();
   sim.reset_caches();
 
-  Simulation resumed(copy);
+  FrameLoop resumed(copy);
   ASSERT_TRUE(restore_checkpoint(c.value(), copy).ok());
   for (int f = 0; f < 6; ++f) {
     sim.step();

@@ -236,14 +236,15 @@ TEST(SceneErrors, SolverSettings) {
                  {"threads", -2}};
   EXPECT_EQ(load_error(s),
             "t.json:/solver/objective: must be one of diameter, mass, got \"speed\"\n"
-            "t.json:/solver/rotation_bound: must be at most π radians, got 4\n"
             "t.json:/solver/look_ahead: must be true or false, got 1\n"
             "t.json:/solver/qp_backend: must be one of oba, clp, got \"cplex\"\n"
             "t.json:/solver/hybrid/c_max: must be an integer between 0 and 1000000, got -1\n"
             "t.json:/solver/sleep/on: unknown key 'on' (allowed: enabled, linear_speed, angular_speed, frames)\n"
             "t.json:/solver/sleep/linear_speed: must not be negative, got -1\n"
             "t.json:/solver/sleep/frames: must be an integer between 1 and 1000000, got 0\n"
-            "t.json:/solver/threads: must be an integer between 0 and 1024, got -2");
+            "t.json:/solver/threads: must be an integer between 0 and 1024, got -2\n"
+            // A number in its type's range but not the setting's: the builder's check, after the reading.
+            "t.json:/solver/rotation_bound: must be at most π radians, got 4");
 }
 
 TEST(SceneErrors, ControlCharactersStayOnOneLine) {

@@ -8,7 +8,7 @@
 
 #include "oba/collision/close_pairs.h"
 #include "oba/scene/scene_loader.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 namespace oba {
 namespace {
@@ -47,7 +47,7 @@ std::string describe(const World& w, const collision::Overlap& o) {
 // Solver recoveries (FrameStats::warnings) are not asserted here: they are
 // the QP layer's, and `oba bench` reports them per scene (docs/results.md).
 void run_without_overlap(World& world, int frames) {
-  Simulation sim(world);
+  FrameLoop sim(world);
   for (int f = 0; f < frames; ++f) {
     const FrameStats s = sim.step();
     for (const collision::Overlap& o : collision::find_overlaps(world, 1e-6))
@@ -96,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(Table2, PaperScenes, ::testing::ValuesIn(kScenes),
 TEST(PaperScenes, CubejamsFirstFramesConvergeBeforeTheLoopsCap) {
   World world = load("cubejam");
   ASSERT_FALSE(world.bodies.empty());
-  Simulation sim(world);
+  FrameLoop sim(world);
   for (int f = 1; f <= 10; ++f) {
     const FrameStats s = sim.step();
     EXPECT_LT(s.position_iterations, world.settings.solver.max_position_iterations) << "frame " << f;
@@ -128,7 +128,7 @@ TEST(PaperScenes, WallHasTwoBlastWaves) {
 // it swings for two seconds.
 TEST(PaperScenes, PendulumStaysLinked) {
   World world = load("pendulum");
-  Simulation sim(world);
+  FrameLoop sim(world);
   for (int f = 0; f < 60; ++f) sim.step();
   for (const Joint& j : world.joints) {
     const Body& a = world.bodies[static_cast<size_t>(j.body_a)];

@@ -15,7 +15,7 @@
 #include <string>
 
 #include "oba/scene/scene_loader.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "oba/world/state_hash.h"
 
 namespace oba {
@@ -38,7 +38,7 @@ TEST_P(SceneHashes, FixedAfterItsFrames) {
   Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/" + c.scene + ".json");
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   World world = std::move(loaded).value();
-  Simulation sim(world);
+  FrameLoop sim(world);
   FrameStats s;
   for (int f = 0; f < c.frames; ++f) {
     s = sim.step();

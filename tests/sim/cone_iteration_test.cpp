@@ -5,7 +5,7 @@
 
 #include "oba/scene/scene_loader.h"
 #include "oba/sim/qp_log.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 namespace oba {
 namespace {
@@ -19,7 +19,7 @@ TEST(ConeIteration, LandingStackFramesSolveFarBelowTheCap) {
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   World w = std::move(loaded).value();
   ASSERT_EQ(w.settings.solver.acceleration_iterations, 20);
-  Simulation sim(w);
+  FrameLoop sim(w);
   QpLog log;
   sim.set_qp_log(&log);
   constexpr int kFirst = 37, kLast = 82;

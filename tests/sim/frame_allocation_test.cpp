@@ -38,7 +38,7 @@
 #include <vector>
 
 #include "oba/scene/scene_loader.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "oba/world/state_hash.h"
 
 namespace {
@@ -194,7 +194,7 @@ TEST(FrameAllocation, WarmCubejamFrameAllocatesNothing) {
   // grown to the largest QP that thread has met, and which thread meets
   // which island changes from run to run with several.
   world.settings.solver.threads = 1;
-  Simulation sim(world);
+  FrameLoop sim(world);
   constexpr int kWarmUp = 20, kMeasured = 3;
   for (int f = 0; f < kWarmUp; ++f) sim.step();
 

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "oba/collision/close_pairs.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 
 namespace oba {
@@ -42,7 +42,7 @@ TEST(Frame, CubeDroppedOnTheFloorComesToRestTouchingIt) {
   World w = test::empty_world();
   add_floor(w);
   const int cube = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0, 0, 1.5));
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= 120; ++f) {
     sim.step();
     expect_no_overlap(w, f);
@@ -60,7 +60,7 @@ TEST(Frame, FlatLandingReboundsWithRestitutionThenSettles) {
   World w = test::empty_world();
   add_floor(w);
   const int cube = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0, 0, 2.0));
-  Simulation sim(w);
+  FrameLoop sim(w);
   bool bounced = false;
   for (int f = 1; f <= 200; ++f) {
     const Body before = w.bodies[cube];
@@ -83,7 +83,7 @@ TEST(Frame, BoxOnGentleInclineStaysPut) {
   add_floor(w, theta);
   const Quat tilt(Eigen::AngleAxisd(theta, Vec3::UnitY()));
   const int cube = test::add_box(w, Vec3(0.5, 0.5, 0.5), tilt * Vec3(0, 0, 0.5), tilt);
-  Simulation sim(w);
+  FrameLoop sim(w);
   const Vec3 start = w.bodies[cube].x;
   for (int f = 1; f <= 300; ++f) {
     sim.step();
@@ -99,7 +99,7 @@ TEST(Frame, BoxSlidesDownSteepInclineAtCoulombRate) {
   const Quat tilt(Eigen::AngleAxisd(theta, Vec3::UnitY()));
   const int cube = test::add_box(w, Vec3(0.5, 0.5, 0.5), tilt * Vec3(0, 0, 0.5), tilt);
   const Vec3 downhill = tilt * Vec3::UnitX();
-  Simulation sim(w);
+  FrameLoop sim(w);
   const Vec3 start = w.bodies[cube].x;
   const int frames = 30;
   for (int f = 1; f <= frames; ++f) {
@@ -121,7 +121,7 @@ TEST(Frame, MomentumStepNeverCreatesKineticEnergy) {
     const int b = test::add_box(w, Vec3(0.3, 0.4, 0.5), Vec3(0.2 * i, -0.1 * i, 1.0 + 1.3 * i), q);
     w.bodies[b].l = w.bodies[b].inertia_world() * Vec3(1.0 - i, 0.5 * i, 2.0);
   }
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= 150; ++f) {
     sim.step();
     expect_no_overlap(w, f);

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 
 namespace oba {
@@ -13,7 +13,7 @@ TEST(FreeFlight, ThrownBodyFollowsTheParabola) {
   const int i = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(1, 2, 3));
   const Vec3 v0(4, -1, 12);
   w.bodies[i].p = w.bodies[i].mass * v0;
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= 90; ++f) {
     sim.step();
     const double t = f * w.settings.frame_time;
@@ -39,7 +39,7 @@ TEST(FreeFlight, AsymmetricBodyConservesMomentumAndEnergyOver1000Frames) {
   Body& b = w.bodies[0];
   const Vec3 l0 = b.l;
   const double e0 = b.kinetic_energy();
-  Simulation sim(w);
+  FrameLoop sim(w);
   double min_spin = 3.0;  // the intermediate-axis component of ω in body coordinates
   for (int f = 0; f < 1000; ++f) {
     sim.step();
@@ -62,7 +62,7 @@ TEST(FreeFlight, TumblingMatchesAFineReferenceIntegration) {
   for (int f = 0; f < 60; ++f) {
     for (int s = 0; s < 100; ++s) q_fine = torque_free_orientation(q_fine, b.l, b.inv_inertia, dt / 100);
   }
-  Simulation sim(coarse);
+  FrameLoop sim(coarse);
   for (int f = 0; f < 60; ++f) sim.step();
   EXPECT_LE((b.q.toRotationMatrix() - q_fine.toRotationMatrix()).norm(), 1e-7);
 }
@@ -73,7 +73,7 @@ TEST(FreeFlight, CubeSpinsAtConstantRate) {
   Body& b = w.bodies[i];
   const Vec3 omega(0, 0, 2.0);
   b.l = b.inertia_world() * omega;
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 0; f < 30; ++f) sim.step();
   const Quat expected(Eigen::AngleAxisd(2.0, Vec3::UnitZ()));  // 2 rad/s for 1 s
   EXPECT_LE((b.q.toRotationMatrix() - expected.toRotationMatrix()).norm(), 1e-12);

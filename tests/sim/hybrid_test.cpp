@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "oba/collision/close_pairs.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "random_pile.h"
 #include "test_world.h"
 
@@ -36,7 +36,7 @@ TEST(Hybrid, PureOBAWithoutLookAheadLetsAFastCubeThroughAThinWall) {
   // is the limit that section 3.5 addresses.
   ThinWall scene;
   scene.world.settings.solver.look_ahead = false;
-  Simulation sim(scene.world);
+  FrameLoop sim(scene.world);
   sim.step();
   EXPECT_NEAR(scene.body().x.x(), ThinWall::kStart + ThinWall::kSpeed * kDt, 1e-12);
   EXPECT_GT(scene.body().x.x(), 0.06);  // wholly on the far side
@@ -46,7 +46,7 @@ TEST(Hybrid, LookAheadStopsTheCubeAtTheWallAtTheFrameTime) {
   // oba's default pure OBA looks ahead (docs/position-update.md): the cube is
   // stopped touching the wall and bounces at the end of the frame.
   ThinWall scene;
-  Simulation sim(scene.world);
+  FrameLoop sim(scene.world);
   sim.step();
   EXPECT_NEAR(scene.body().x.x(), -0.06, 1e-6);
   EXPECT_NEAR(scene.body().velocity().x(), -0.3 * ThinWall::kSpeed, 1e-6);
@@ -56,7 +56,7 @@ TEST(Hybrid, LookAheadStopsTheCubeAtTheWallAtTheFrameTime) {
 TEST(Hybrid, OneCollisionPerPairBouncesTheCubeBackWithinTheFrame) {
   ThinWall scene;
   scene.world.settings.solver.hybrid_max_collisions = 1;
-  Simulation sim(scene.world);
+  FrameLoop sim(scene.world);
   const FrameStats stats = sim.step();
 
   // Contact when the cube's face reaches the wall: 0.24 m at 20 m/s.
@@ -88,7 +88,7 @@ TEST(Hybrid, TheRetroactiveBouncesMomentumQpCountsInTheFrameStatistics) {
   // the frame's QP count holds it, as the QP log does.
   ThinWall scene;
   scene.world.settings.solver.hybrid_max_collisions = 1;
-  Simulation sim(scene.world);
+  FrameLoop sim(scene.world);
   QpLog log;
   sim.set_qp_log(&log);
   const FrameStats stats = sim.step();
@@ -120,7 +120,7 @@ TEST(Hybrid, AFastCubeBouncesOffAThinWallAtEverySpeed) {
   for (const double speed : {3.0, 10.0, 30.0}) {
     World w = test::empty_world(Vec3::Zero());
     const int cube = add_wall_and_cube(w, -0.205, speed);
-    Simulation sim(w);
+    FrameLoop sim(w);
     int events = 0;
     for (int f = 0; f < 10; ++f) {
       sim.step();
@@ -144,7 +144,7 @@ TEST(Hybrid, ATouchingPairThatApproachesFastIsStillRetroactiveDetections) {
   // closes faster than v_min, so RD bounces it at once.
   World w = test::empty_world(Vec3::Zero());
   const int cube = add_wall_and_cube(w, -0.0551, 5.0);
-  Simulation sim(w);
+  FrameLoop sim(w);
   sim.step();
   const RetroactiveDetection& rd = sim.retroactive_detection();
   ASSERT_EQ(rd.collisions().size(), 1u);
@@ -186,8 +186,8 @@ TEST(Hybrid, AWedgedCubeCostsNoMoreStepsThanAFreeOne) {
   // pair. Free: 1 cm from both walls, a few steps a pair.
   Slot wedged(1e-4);
   Slot free(1e-2);
-  Simulation a(wedged.world);
-  Simulation b(free.world);
+  FrameLoop a(wedged.world);
+  FrameLoop b(free.world);
   for (int f = 0; f < 5; ++f) {
     wedged.drive();
     free.drive();
@@ -221,7 +221,7 @@ TEST(Hybrid, PureRetroactiveDetectionBouncesByTheRestitutionLawAtEveryBounce) {
   Body& b = w.bodies[static_cast<size_t>(ball)];
   b.p = b.mass * Vec3(0, 0, 30.0);
   const double delta = 0.5 * w.settings.solver.contact_tolerance;
-  Simulation sim(w);
+  FrameLoop sim(w);
   // Bounce k at t_k: 0.15 m to the ceiling first, then 0.3 m at 30·0.8^k m/s.
   double t_exact = 0.15 / 30.0;
   double speed = 30.0;
@@ -273,7 +273,7 @@ TEST(Hybrid, ThrownPilesNeverOverlap) {
     World w = thrown_pile(seed);
     w.settings.solver.hybrid_max_collisions = 2;
     w.settings.solver.hybrid_min_velocity = 0.5;
-    Simulation sim(w);
+    FrameLoop sim(w);
     int events = 0;
     for (int f = 1; f <= 15; ++f) {
       const FrameStats stats = sim.step();
@@ -307,8 +307,8 @@ TEST(Hybrid, RetroactiveDetectionThatResolvesNothingIsPureOBABitForBit) {
   World blind = thrown_pile(1);
   blind.settings.solver.hybrid_max_collisions = 1;
   blind.settings.solver.hybrid_min_velocity = 1e300;
-  Simulation a(pure);
-  Simulation b(blind);
+  FrameLoop a(pure);
+  FrameLoop b(blind);
   int met = 0;
   for (int f = 0; f < 12; ++f) {
     a.step();
@@ -324,8 +324,8 @@ TEST(Hybrid, IsDeterministic) {
   World first = thrown_pile(2);
   World second = thrown_pile(2);
   for (World* w : {&first, &second}) w->settings.solver.hybrid_max_collisions = 3;
-  Simulation a(first);
-  Simulation b(second);
+  FrameLoop a(first);
+  FrameLoop b(second);
   for (int f = 0; f < 10; ++f) {
     a.step();
     b.step();

@@ -10,7 +10,7 @@
 #include "oba/collision/close_pairs.h"
 #include "oba/scene/scene_loader.h"
 #include "oba/sim/islands.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 #include "thread_determinism.h"
 
@@ -92,7 +92,7 @@ TEST(Islands, TwoPilesFarApartMoveBitForBitAsEachAlone) {
   add_pile(both, -5, 0);
   add_pile(both, 5, 1);
   for (World* w : {&a, &b, &both}) w->settings.solver.sleep.enabled = false;
-  Simulation sa(a), sb(b), sboth(both);
+  FrameLoop sa(a), sb(b), sboth(both);
   for (int f = 1; f <= 45; ++f) {
     sa.step();
     sb.step();
@@ -115,7 +115,7 @@ TEST(Islands, ABodyThrownFromOnePileIntoAnotherJoinsItWithoutOverlap) {
   const int thrown = test::add_box(w, Vec3(0.2, 0.2, 0.2), Vec3(-1.2, 0, 1.9));
   Body& t = w.bodies[static_cast<size_t>(thrown)];
   t.p = t.mass * Vec3(4.0, 0, 2.5);
-  Simulation sim(w);
+  FrameLoop sim(w);
   // Once the piles have landed (frame 8): the piles and the cube in flight
   // are three islands; it hits the second pile, and they are one.
   int in_flight = 0, joined = 0;
@@ -141,7 +141,7 @@ TEST(Islands, IslandsThatMeetDuringThePositionLoopAreMergedWithoutOverlap) {
   add_pile(w, 1.0, 0);
   const int slider = test::add_box(w, Vec3(0.2, 0.2, 0.2), Vec3(-1.0, 0.05, 0.2));
   w.bodies[static_cast<size_t>(slider)].p = w.bodies[static_cast<size_t>(slider)].mass * Vec3(6.0, 0, 0);
-  Simulation sim(w);
+  FrameLoop sim(w);
   bool joined = false;
   for (int f = 1; f <= 30; ++f) {
     const FrameStats s = sim.step();
@@ -156,7 +156,7 @@ TEST(Islands, IslandsThatMeetDuringThePositionLoopAreMergedWithoutOverlap) {
 TEST(Sleeping, ASettledStackSleepsFrozenAndCostsNoQp) {
   World w = floor_world();
   add_pile(w, 0, 0);
-  Simulation sim(w);
+  FrameLoop sim(w);
   int asleep_at = 0;
   for (int f = 1; f <= 200 && asleep_at == 0; ++f) {
     const FrameStats s = sim.step();
@@ -184,7 +184,7 @@ TEST(Sleeping, ADroppedCubeWakesTheSleepingStackWithoutOverlap) {
   add_pile(w, 0, 0);
   w.settings.solver.sleep.frames = 10;
   const int cube = test::add_box(w, Vec3(0.15, 0.15, 0.15), Vec3(0.1, 0.05, 16));
-  Simulation sim(w);
+  FrameLoop sim(w);
   bool stack_slept = false, woken = false;
   for (int f = 1; f <= 150; ++f) {
     const FrameStats s = sim.step();
@@ -203,7 +203,7 @@ TEST(Sleeping, ABlastWakesTheSleepingStack) {
   w.settings.solver.sleep.frames = 10;
   // Once frame 120 is done (the stack sleeps from about frame 60 on).
   w.events.push_back(BlastEvent{120, Vec3(0.8, 0, 0.3), 1.5, 300.0});
-  Simulation sim(w);
+  FrameLoop sim(w);
   Vec3 slept_at = Vec3::Zero();
   for (int f = 1; f <= 130; ++f) {
     const FrameStats s = sim.step();
@@ -227,7 +227,7 @@ TEST(Sleeping, AnAnimatedPaddleWakesTheSleepingStackAndPushesItWithoutOverlap) {
   add_paddle(w, {{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
                  {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
                  {6.0, Pose{Vec3(2.0, 0, 0.6), Quat::Identity()}}});
-  Simulation sim(w);
+  FrameLoop sim(w);
   bool slept = false, woken = false;
   for (int f = 1; f <= 170; ++f) {
     const FrameStats s = sim.step();
@@ -252,7 +252,7 @@ TEST(Sleeping, APaddleThatStopsInsideTheSleepingStackStillWakesIt) {
   add_paddle(w, {{0.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
                  {4.0, Pose{Vec3(-3.0, 0, 0.6), Quat::Identity()}},
                  {4.15, Pose{Vec3(-0.32, 0, 0.6), Quat::Identity()}}});
-  Simulation sim(w);
+  FrameLoop sim(w);
   bool slept = false;
   for (int f = 1; f <= 140; ++f) {
     const FrameStats s = sim.step();
@@ -267,7 +267,7 @@ TEST(Sleeping, SwitchedOffTheStackStillComesToRest) {
   World w = floor_world();
   add_pile(w, 0, 0);
   w.settings.solver.sleep.enabled = false;
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= 150; ++f) {
     const FrameStats s = sim.step();
     EXPECT_EQ(s.awake_bodies, 3);

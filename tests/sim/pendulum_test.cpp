@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 
 namespace oba {
@@ -33,7 +33,7 @@ World six_stick_pendulum() {
 
 TEST(Pendulum, SixSticksSwingWithoutStretchingOrGainingEnergy) {
   World w = six_stick_pendulum();
-  Simulation sim(w);
+  FrameLoop sim(w);
   double energy = w.kinetic_energy() + w.potential_energy();
   double first_swing = 0.0, last_swings = 0.0;
   for (int f = 1; f <= 1000; ++f) {
@@ -53,10 +53,10 @@ TEST(Pendulum, SixSticksSwingWithoutStretchingOrGainingEnergy) {
 
 TEST(Pendulum, TheJointCorrectionsAccelerationQpCountsInTheFrameStatistics) {
   // Each frame solves two acceleration QPs: the joint correction's at the
-  // new positions (Simulation::correct_jointed_velocities) and the stage's.
+  // new positions (FrameLoop::correct_jointed_velocities) and the stage's.
   // The frame's QP count holds both, as the QP log does.
   World w = six_stick_pendulum();
-  Simulation sim(w);
+  FrameLoop sim(w);
   QpLog log;
   sim.set_qp_log(&log);
   for (int f = 1; f <= 5; ++f) {

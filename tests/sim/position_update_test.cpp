@@ -7,7 +7,7 @@
 #include <random>
 
 #include "oba/collision/close_pairs.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "random_pile.h"
 #include "test_world.h"
 
@@ -188,7 +188,7 @@ TEST(PositionUpdate, CrushedBodySurvivesWithAWarning) {
                                                {1.0, Pose{Vec3(side * 0.6, 0, 0), Quat::Identity()}}},
                          Interpolation::kLinear);
   }
-  Simulation sim(w);
+  FrameLoop sim(w);
   int warnings = 0;
   for (int f = 0; f < 40; ++f) warnings += sim.step().warnings;
   EXPECT_GT(warnings, 0);
@@ -246,7 +246,7 @@ TEST(PositionUpdate, AnimatedPaddlePushesBoxesWithoutOverlap) {
   w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(-2.0, 0, 0.3), Quat::Identity()}},
                                              {3.0, Pose{Vec3(3.0, 0, 0.3), Quat::Identity()}}},
                        Interpolation::kLinear);
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= 90; ++f) {
     sim.step();
     const auto overlaps = collision::find_overlaps(w, 1e-6);
@@ -276,7 +276,7 @@ TEST(PositionUpdate, JointedChainKeepsItsJointsTogether) {
     w.joints.push_back(j);
     previous = s;
   }
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= 150; ++f) {
     sim.step();
     for (const Joint& j : w.joints) ASSERT_LT(w.joint_gap(j).norm(), 1e-6) << "frame " << f;
@@ -291,7 +291,7 @@ TEST(PositionUpdate, JointedChainKeepsItsJointsTogether) {
 // later QPs are its case.
 TEST(PositionUpdate, TheLastActiveSetGivesTheSolversPositions) {
   World pile = test::random_pile(3, 24);
-  Simulation sim(pile);
+  FrameLoop sim(pile);
   for (int f = 0; f < 15; ++f) sim.step();
   // Free-flight targets from the settled state, one frame on.
   PositionTargets t = targets_at_current(pile);

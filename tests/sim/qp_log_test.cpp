@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 
 namespace oba {
@@ -23,7 +23,7 @@ TEST(QpLog, RecordsAndDumpsEveryStageQp) {
   std::filesystem::create_directories(dir);
   QpLog log;
   log.dump_dir = dir.string();
-  Simulation sim(w);
+  FrameLoop sim(w);
   sim.set_qp_log(&log);
   int qps = 0;
   for (int f = 0; f < 5; ++f) qps += sim.step().qps;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "oba/collision/close_pairs.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 
 namespace oba::test {
@@ -96,7 +96,7 @@ inline int run_pile(int seed, int count, int frames, bool fail_on_recovery) {
     ADD_FAILURE() << scene << " starts overlapping";
     return 0;
   }
-  Simulation sim(w);
+  FrameLoop sim(w);
   std::vector<int> frames_in_contact(w.bodies.size(), 0);
   int capped_in_a_row = 0;
   std::vector<char> touched(w.bodies.size());

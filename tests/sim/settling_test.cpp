@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "oba/collision/close_pairs.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "test_world.h"
 
 namespace oba {
@@ -49,7 +49,7 @@ World shaft_stack(int cubes) {
 
 void expect_stack_settles_and_rests(int cubes, int settle_frames, int rest_frames) {
   World w = shaft_stack(cubes);
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= settle_frames; ++f) {
     sim.step();
     expect_no_overlap(w, f);
@@ -77,7 +77,7 @@ TEST(Settling, TumblingBodyOnTheFloorOnlyLosesEnergy) {
                                 Quat(Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized())));
   w.bodies[box].p = w.bodies[box].mass * Vec3(1.5, 0, 0);
   w.bodies[box].l = w.bodies[box].inertia_world() * Vec3(0, 4, 1);
-  Simulation sim(w);
+  FrameLoop sim(w);
   double energy = w.kinetic_energy() + w.potential_energy();
   for (int f = 1; f <= 150; ++f) {
     sim.step();
@@ -113,7 +113,7 @@ TEST(Settling, FrictionlessSphereInABowlKeepsSliding) {
   w.assign_mass(s);
   w.bodies.push_back(s);
   const int sphere = static_cast<int>(w.bodies.size()) - 1;
-  Simulation sim(w);
+  FrameLoop sim(w);
   const Body& ball = w.bodies[sphere];
   auto energy = [&] { return ball.kinetic_energy() - ball.mass * w.settings.gravity.dot(ball.x); };
   // The gap between the sphere and the slab it is not on: only there, at
@@ -164,7 +164,7 @@ TEST(Settling, JackOnTwoBarEndsIsBracedByBothAndSleeps) {
   const int jack = test::add_body(w, Shape::build(std::move(bars)).value(), Vec3(0, 0, 0.4253346236460273),
                                   Quat(-0.30436673096317934, 0.7324760699119398, 0.5620148518518239,
                                        -0.2344760251861996).normalized());
-  Simulation sim(w);
+  FrameLoop sim(w);
   const Vec3 start = w.bodies[jack].x;
   int asleep_from = -1;
   for (int f = 1; f <= 60; ++f) {

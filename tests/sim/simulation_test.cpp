@@ -1,4 +1,4 @@
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 namespace oba {
 namespace {
 
-TEST(Simulation, FrameCounterAndTimeAdvanceWithoutDrift) {
+TEST(FrameLoop, FrameCounterAndTimeAdvanceWithoutDrift) {
   World w = test::empty_world();
   test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3::Zero());
-  Simulation sim(w);
+  FrameLoop sim(w);
   FrameStats last;
   for (int f = 0; f < 300; ++f) last = sim.step();
   EXPECT_EQ(w.frame, 300);
@@ -20,18 +20,18 @@ TEST(Simulation, FrameCounterAndTimeAdvanceWithoutDrift) {
   EXPECT_EQ(w.time, 300 * w.settings.frame_time);
 }
 
-TEST(Simulation, StaticBodiesNeverMove) {
+TEST(FrameLoop, StaticBodiesNeverMove) {
   World w = test::empty_world();
   const int i = test::add_box(w, Vec3(2, 2, 0.1), Vec3(0, 0, -1));
   w.bodies[i].kind = BodyKind::kStatic;
   w.assign_mass(w.bodies[i]);
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 0; f < 10; ++f) sim.step();
   EXPECT_EQ(w.bodies[i].x, Vec3(0, 0, -1));
   EXPECT_EQ(w.bodies[i].q.coeffs(), Quat::Identity().coeffs());
 }
 
-TEST(Simulation, AnimatedBodiesFollowTheirPath) {
+TEST(FrameLoop, AnimatedBodiesFollowTheirPath) {
   World w = test::empty_world();
   const int i = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3::Zero());
   w.bodies[i].kind = BodyKind::kAnimated;
@@ -40,7 +40,7 @@ TEST(Simulation, AnimatedBodiesFollowTheirPath) {
   w.paths.emplace_back(std::vector<Keyframe>{{0.0, Pose{Vec3(0, 0, 0), Quat::Identity()}},
                                              {1.0, Pose{Vec3(3, 0, 0), Quat::Identity()}}},
                        Interpolation::kLinear);
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 0; f < 15; ++f) sim.step();  // t = 0.5 s
   EXPECT_NEAR(w.bodies[i].x.x(), 1.5, 1e-12);
   EXPECT_NEAR(w.bodies[i].velocity().x(), 3.0, 1e-6);
@@ -55,25 +55,25 @@ TEST(AnimatedPath, VelocityAtTheFirstKeyIsTheFullRate) {
   EXPECT_NEAR(s.angular_velocity.z(), 0.5, 1e-6);
 }
 
-TEST(Simulation, BlastPushesBodiesInsideItsRadiusAway) {
+TEST(FrameLoop, BlastPushesBodiesInsideItsRadiusAway) {
   World w = test::empty_world(Vec3::Zero());
   const int near = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(1, 0, 0));
   const int far = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(10, 0, 0));
   w.events.push_back(BlastEvent{0, Vec3::Zero(), 4.0, 100.0});
-  Simulation sim(w);
+  FrameLoop sim(w);
   sim.step();
   // Full impulse scaled by (1 - r/R) = 0.75, along +x.
   EXPECT_NEAR(w.bodies[near].p.x(), 75.0, 1e-12);
   EXPECT_EQ(w.bodies[far].p, Vec3::Zero());
 }
 
-TEST(Simulation, SameWorldGivesBitIdenticalResults) {
+TEST(FrameLoop, SameWorldGivesBitIdenticalResults) {
   auto run = [] {
     World w = test::empty_world();
     const int i = test::add_box(w, Vec3(0.5, 1.0, 1.5), Vec3::Zero());
     w.bodies[i].p = Vec3(1, 2, 3);
     w.bodies[i].l = Vec3(3, -1, 2);
-    Simulation sim(w);
+    FrameLoop sim(w);
     for (int f = 0; f < 100; ++f) sim.step();
     return w.bodies[i];
   };

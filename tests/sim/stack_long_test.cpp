@@ -4,7 +4,7 @@
 
 #include "oba/collision/close_pairs.h"
 #include "oba/scene/scene_loader.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 namespace oba {
 namespace {
@@ -13,7 +13,7 @@ TEST(StackLong, TenCubesComeToRestAndStay) {
   Result<World> loaded = load_scene_file(std::string(OBA_SOURCE_DIR) + "/scenes/stack.json");
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   World w = std::move(loaded).value();
-  Simulation sim(w);
+  FrameLoop sim(w);
   for (int f = 1; f <= 300; ++f) {
     sim.step();
     ASSERT_TRUE(collision::find_overlaps(w, 1e-6).empty()) << "frame " << f;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "oba/scene/scene_loader.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 namespace oba::test {
 
@@ -24,7 +24,7 @@ inline std::vector<Body> run_on_threads(const std::string& scene, int frames, in
   if (!loaded.ok()) return {};
   World w = std::move(loaded).value();
   w.settings.solver.threads = threads;
-  Simulation sim(w);
+  FrameLoop sim(w);
   EXPECT_EQ(sim.threads(), threads);
   for (int f = 0; f < frames; ++f) sim.step();
   return w.bodies;

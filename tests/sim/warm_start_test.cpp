@@ -9,7 +9,7 @@
 #include "oba/collision/close_pairs.h"
 #include "oba/qp/problem_builder.h"
 #include "oba/sim/position_update.h"
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 #include "oba/sim/stage_qp.h"
 #include "test_world.h"
 
@@ -41,7 +41,7 @@ int guesses_taken(const QpLog& log, QpStage stage, int from_frame) {
 
 TEST(WarmStart, WarmStartedPileFollowsTheColdOneAndRestsOnGuesses) {
   World warm = three_cubes(true), cold = three_cubes(false);
-  Simulation warm_sim(warm), cold_sim(cold);
+  FrameLoop warm_sim(warm), cold_sim(cold);
   QpLog log;
   warm_sim.set_qp_log(&log);
   constexpr int kFrames = 120;

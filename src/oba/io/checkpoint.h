@@ -6,7 +6,7 @@
 // accelerations a, α that the acceleration update (3.2.2) left for the next
 // free flight; animated bodies also carry their path velocities. Nothing is
 // random. The warm-start caches are not saved: a run that checkpoints drops
-// them at every checkpoint frame (Simulation::reset_caches), resumed or not,
+// them at every checkpoint frame (FrameLoop::reset_caches), resumed or not,
 // so both compute the same thing.
 //
 // The file is text, one body per line, with every double as a C99 hex float

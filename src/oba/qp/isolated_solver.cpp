@@ -151,7 +151,7 @@ void IsolatedSolver::set_warm_start(Eigen::Ref<const Eigen::VectorXd> x, Eigen::
 void IsolatedSolver::solve(const Problem& problem, Result& result) {
   validate(problem);  // a malformed problem throws here, before any fork
   // One child at a time in the whole process: islands solve on several
-  // threads (sim/simulation.h), and a second child forked while the first
+  // threads (sim/frame_loop.h), and a second child forked while the first
   // runs would inherit the first one's pipe and hold its end-of-file back.
   // Fallbacks are rare, so waiting for one another costs little; the wait
   // does not count against the wall-clock limit.

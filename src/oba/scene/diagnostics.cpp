@@ -64,6 +64,18 @@ std::string Diagnostics::message() const {
   return all;
 }
 
+Error Diagnostics::to_error() const { return error_of(message(), problems_); }
+
+Error error_of(std::string message, const std::vector<Problem>& problems) {
+  std::vector<Diagnostic> list;
+  list.reserve(problems.size());
+  for (const Problem& p : problems) {
+    const std::string at = p.line > 0 ? std::to_string(p.line) + ':' + std::to_string(p.column) + ": " : "";
+    list.push_back(Diagnostic{printable(p.pointer.value_or("")), printable(at + p.reason)});
+  }
+  return Error{std::move(message), std::move(list)};
+}
+
 std::string child_pointer(std::string_view parent, std::string_view key) {
   std::string path(parent);
   path += '/';

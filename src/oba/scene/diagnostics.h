@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "oba/scene/scene_warning.h"
+#include "oba/util/result.h"
 
 namespace oba::scene {
 
@@ -47,11 +48,18 @@ class Diagnostics {
   std::string message() const;
   const std::vector<SceneWarning>& warnings() const { return warnings_; }
 
+  // The problems as an Error: message() and one Diagnostic each (a problem
+  // located by line and column has them at the start of its message).
+  Error to_error() const;
+
  private:
   std::string file_;
   std::vector<Problem> problems_;
   std::vector<SceneWarning> warnings_;
 };
+
+// `message` (Diagnostics::message()) with one Diagnostic for each of `problems`.
+Error error_of(std::string message, const std::vector<Problem>& problems);
 
 // The pointer of a member or element below `parent`, escaping '~' and '/'
 // in keys as RFC 6901 requires.

@@ -8,36 +8,6 @@
 namespace oba::scene {
 namespace {
 
-std::string format_number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-// The reason a finite number is outside `range`, or empty when it is inside.
-std::string range_problem(double v, Range range) {
-  switch (range) {
-    case Range::kAny:
-      return {};
-    case Range::kPositive:
-      return v > 0.0 ? std::string() : "must be positive, got " + format_number(v);
-    case Range::kNonNegative:
-      return v >= 0.0 ? std::string() : "must not be negative, got " + format_number(v);
-    case Range::kUnit:
-      return v >= 0.0 && v <= 1.0 ? std::string() : "must lie in [0, 1], got " + format_number(v);
-    case Range::kLength:
-      if (!(v > 0.0)) return "must be positive, got " + format_number(v);
-      return v <= kMaxLength ? std::string()
-                             : "must be at most " + format_number(kMaxLength) + " m, got " + format_number(v);
-    case Range::kCoordinate:
-      return std::abs(v) <= kMaxLength
-                 ? std::string()
-                 : "must lie within ±" + format_number(kMaxLength) + " m, got " + format_number(v);
-  }
-  return {};
-}
-
 template <typename Words>
 std::string join(const Words& words) {
   std::string all;
@@ -80,11 +50,8 @@ std::optional<double> read_number(const Json& value, std::string_view pointer, R
     return std::nullopt;
   }
   const double v = value.get<double>();
-  // The parser refuses overflowing literals; this guards values built otherwise.
-  if (!std::isfinite(v)) {
-    d.error(pointer, "must be finite, got " + format_number(v));
-    return std::nullopt;
-  }
+  // The parser refuses overflowing literals; range_problem also guards
+  // values built otherwise.
   const std::string problem = range_problem(v, range);
   if (!problem.empty()) {
     d.error(pointer, problem);

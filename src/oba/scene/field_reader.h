@@ -16,23 +16,9 @@
 #include "oba/geometry/types.h"
 #include "oba/scene/diagnostics.h"
 #include "oba/scene/json_document.h"
+#include "oba/scene/value_range.h"
 
 namespace oba::scene {
-
-// The range a number must lie in; every number must also be finite.
-enum class Range {
-  kAny,
-  kPositive,     // > 0
-  kNonNegative,  // >= 0
-  kUnit,         // in [0, 1]
-  kLength,       // in (0, kMaxLength]: a size of a shape
-  kCoordinate,   // in [-kMaxLength, kMaxLength]: a point of a shape or of the world
-};
-
-// Shapes larger than a thousand kilometres, or a thousand kilometres away,
-// are typos; bounding them keeps Qhull's and the collision tests' products
-// far from overflow, and leaves 1e-10 m of double precision everywhere.
-inline constexpr double kMaxLength = 1e6;
 
 // A short description of a value for messages: numbers and short strings
 // verbatim, containers by their kind.

@@ -12,7 +12,7 @@
 #include "oba/scene/diagnostics.h"
 #include "oba/scene/field_reader.h"
 #include "oba/scene/json_document.h"
-#include "oba/scene/overlap_validation.h"
+#include "oba/scene/scene_builder.h"
 #include "oba/scene/shape_reader.h"
 
 namespace oba {
@@ -47,6 +47,9 @@ class NameTable {
     }
     return inserted;
   }
+
+  // Marks `name`, defined earlier, as an entry that failed to load.
+  void invalidate(const std::string& name) { entries_.at(name).index = -1; }
 
   // The index of the entry `reference` names, or nothing (reported unless
   // the entry exists but was invalid, which is reported where it is defined).
@@ -93,12 +96,6 @@ double jitter_unit(std::uint64_t seed, std::uint64_t stream) {
   return static_cast<double>(z >> 11) * 0x1.0p-52 - 1.0;  // uniform in [-1, 1)
 }
 
-// A path as the scene gives it: poses of the shape's own frame.
-struct ScenePath {
-  std::vector<Keyframe> keys;
-  Interpolation interpolation = Interpolation::kLinear;
-};
-
 // A "bodies" entry: one body, or the template of an array of copies.
 struct BodyEntry {
   std::string name;
@@ -115,15 +112,16 @@ struct BodyEntry {
 
 class SceneReader {
  public:
-  SceneReader(Diagnostics& d, std::filesystem::path base_dir) : d_(d), base_dir_(std::move(base_dir)) {}
+  SceneReader(Diagnostics& d, std::filesystem::path base_dir) : d_(d), builder_(d, std::move(base_dir)) {}
 
   std::optional<World> read(const Json& root, const std::string& default_name) {
     const ObjectReader r(root, "", d_,
                          {"name", "description", "gravity", "frame_time", "frames", "solver", "materials", "shapes",
                           "paths", "bodies", "joints", "events"});
     if (!r.is_object()) return std::nullopt;
-    world_.name = default_name;
-    if (const Json* name = r.get("name")) world_.name = scene::read_string(*name, r.pointer("name"), d_).value_or("");
+    World& world = builder_.world();
+    world.name = default_name;
+    if (const Json* name = r.get("name")) world.name = scene::read_string(*name, r.pointer("name"), d_).value_or("");
     if (const Json* text = r.get("description")) (void)scene::read_string(*text, r.pointer("description"), d_);
     read_settings(r);
     for_each(r, "materials", false, [&](const Json& v, const std::string& p) { read_material(v, p); });
@@ -135,10 +133,7 @@ class SceneReader {
     }
     for_each(r, "joints", false, [&](const Json& v, const std::string& p) { read_joint(v, p); });
     for_each(r, "events", false, [&](const Json& v, const std::string& p) { read_event(v, p); });
-    // Only a world that is otherwise valid is worth the collision check.
-    if (d_.empty()) scene::validate_world_overlaps(world_, body_pointers_, d_);
-    if (!d_.empty()) return std::nullopt;
-    return std::move(world_);
+    return builder_.finish();
   }
 
  private:
@@ -152,14 +147,16 @@ class SceneReader {
   }
 
   void read_settings(const ObjectReader& r) {
-    SimulationSettings& s = world_.settings;
+    SimulationSettings s;
     s.gravity = r.vec3_or("gravity", s.gravity, Range::kAny);
     s.frame_time = r.number_or("frame_time", s.frame_time, Range::kPositive);
     s.frames = r.int_or("frames", s.frames, 0, INT_MAX);
-    const Json* solver = r.get("solver");
-    if (solver == nullptr) return;
-    SolverSettings& v = s.solver;
-    const ObjectReader o(*solver, r.pointer("solver"), d_,
+    if (const Json* solver = r.get("solver")) read_solver(*solver, r.pointer("solver"), s.solver);
+    builder_.set_settings(s, "");
+  }
+
+  void read_solver(const Json& solver, const std::string& pointer, SolverSettings& v) {
+    const ObjectReader o(solver, pointer, d_,
                          {"objective", "close_distance", "slab_width", "rotation_bound", "overlap_tolerance",
                           "contact_tolerance", "improvement_tolerance", "max_position_iterations",
                           "acceleration_iterations", "restitution_threshold", "qp_backend", "hybrid", "look_ahead",
@@ -170,9 +167,6 @@ class SceneReader {
     v.close_distance = o.number_or("close_distance", v.close_distance, Range::kPositive);
     v.slab_width = o.number_or("slab_width", v.slab_width, Range::kPositive);
     v.rotation_bound = o.number_or("rotation_bound", v.rotation_bound, Range::kPositive);
-    if (v.rotation_bound > std::numbers::pi) {
-      d_.error(o.pointer("rotation_bound"), "must be at most π radians, got " + scene::describe(Json(v.rotation_bound)));
-    }
     v.look_ahead = o.bool_or("look_ahead", v.look_ahead);
     v.active_set_guess = o.bool_or("active_set_guess", v.active_set_guess);
     v.warm_start_frames = o.bool_or("warm_start_frames", v.warm_start_frames);
@@ -208,25 +202,20 @@ class SceneReader {
     m.friction = r.number_or("friction", m.friction, Range::kNonNegative);
     m.restitution = r.number_or("restitution", m.restitution, Range::kUnit);
     m.density = r.number_or("density", m.density, Range::kPositive);
-    materials_.define(name, static_cast<int>(world_.materials.size()), pointer, d_);
     m.name = name.value_or("");
-    world_.materials.push_back(std::move(m));
+    materials_.define(name, builder_.add_material(m, pointer).index, pointer, d_);
   }
 
   void read_shape(const Json& value, const std::string& pointer) {
-    scene::ShapeEntry entry = scene::read_shape(value, pointer, base_dir_, d_);
-    int index = -1;
-    if (entry.shape) {
-      index = static_cast<int>(world_.shapes.size());
-      world_.shapes.push_back(std::move(*entry.shape));
-    }
-    shapes_.define(entry.name, index, pointer, d_);
+    const scene::ShapeEntry entry = scene::read_shape(value, pointer, d_);
+    const ShapeId id = entry.def ? builder_.add_shape(*entry.def, pointer, entry.part_pointers) : ShapeId{};
+    shapes_.define(entry.name, id.index, pointer, d_);
   }
 
   void read_path(const Json& value, const std::string& pointer) {
     const ObjectReader r(value, pointer, d_, {"name", "interpolation", "keyframes"});
     const std::optional<std::string> name = r.string("name");
-    ScenePath path;
+    PathDef path;
     if (const std::optional<int> i = r.choice("interpolation", {"linear", "catmull-rom"}, false)) {
       path.interpolation = *i == 0 ? Interpolation::kLinear : Interpolation::kCatmullRom;
     }
@@ -240,20 +229,13 @@ class SceneReader {
         const std::optional<double> time = k.number("time", Range::kAny);
         const std::optional<Vec3> position = k.vec3("position", Range::kCoordinate);
         const Quat orientation = k.orientation_or("orientation", Quat::Identity());
-        if (!time || !position) continue;
-        if (!path.keys.empty() && !(*time > path.keys.back().time)) {
-          d_.error(k.pointer("time"), "keyframe times must increase: got " + describe_time(*time) +
-                                          " after " + describe_time(path.keys.back().time));
-        }
-        path.keys.push_back(Keyframe{*time, Pose{*position, orientation}});
+        path.keys.push_back(Keyframe{time.value_or(0.0), Pose{position.value_or(Vec3::Zero()), orientation}});
       }
     }
-    const bool valid = d_.count() == before && !path.keys.empty();
-    paths_.define(name, valid ? static_cast<int>(scene_paths_.size()) : -1, pointer, d_);
-    if (valid) scene_paths_.push_back(std::move(path));
+    // The builder checks the keys' order and the rest.
+    const PathId id = d_.count() == before ? builder_.add_path(path, pointer) : PathId{};
+    paths_.define(name, id.index, pointer, d_);
   }
-
-  static std::string describe_time(double t) { return scene::describe(Json(t)); }
 
   void read_body(const Json& value, const std::string& pointer) {
     const ObjectReader r(value, pointer, d_,
@@ -301,7 +283,7 @@ class SceneReader {
 
     long long copies = 1;
     for (int n : b.count) copies *= n;
-    if (name && static_cast<long long>(world_.bodies.size()) + copies > kMaxSceneBodies) {
+    if (name && static_cast<long long>(builder_.world().bodies.size()) + copies > kMaxSceneBodies) {
       d_.error(r.has("array") ? r.pointer("array") : pointer,
                "the scene would have more than " + std::to_string(kMaxSceneBodies) + " bodies");
       return;
@@ -353,90 +335,52 @@ class SceneReader {
 
   // The bodies of one entry: its copies, each placed and set moving.
   void add_bodies(const BodyEntry& b, const std::string& pointer) {
-    const Shape& shape = world_.shapes[static_cast<size_t>(b.shape)];
-    const Vec3 com = shape.center_of_mass();
     const bool single = b.count[0] * b.count[1] * b.count[2] == 1;
+    BodyDef def;
+    def.kind = b.kind;
+    def.shape = ShapeId{b.shape};
+    def.material = MaterialId{b.material};
+    def.path = PathId{b.path};
+    def.color = b.color;
+    if (b.kind == BodyKind::kDynamic) {
+      def.velocity = b.velocity;
+      def.angular_velocity = b.angular_velocity;
+    }
     int copy = 0;
     for (int k = 0; k < b.count[2]; ++k) {
       for (int j = 0; j < b.count[1]; ++j) {
         for (int i = 0; i < b.count[0]; ++i, ++copy) {
-          Body body;
-          body.name = single ? b.name : b.name + "[" + std::to_string(copy) + "]";
-          body.kind = b.kind;
-          body.shape = b.shape;
-          body.material = b.material;
-          body.color = b.color;
-          Pose pose = b.pose;
-          pose.position += Vec3(i, j, k).cwiseProduct(b.spacing);
-          if (b.jitter_position > 0.0 || b.jitter_radians > 0.0) {
-            const std::uint64_t stream = static_cast<std::uint64_t>(copy) * 8;
-            const Vec3 offset(jitter_unit(b.seed, stream), jitter_unit(b.seed, stream + 1),
-                              jitter_unit(b.seed, stream + 2));
-            Vec3 axis(jitter_unit(b.seed, stream + 3), jitter_unit(b.seed, stream + 4),
-                      jitter_unit(b.seed, stream + 5));
-            axis = axis.norm() > 1e-3 ? Vec3(axis.normalized()) : Vec3::UnitZ();
-            const double angle = b.jitter_radians * jitter_unit(b.seed, stream + 6);
-            pose.position += b.jitter_position * offset;
-            pose.orientation = (Quat(Eigen::AngleAxisd(angle, axis)) * pose.orientation).normalized();
-          }
-          if (pose.position.cwiseAbs().maxCoeff() > scene::kMaxLength) {
-            d_.error(child_pointer(pointer, "array"), "copy " + body.name + " would lie beyond ±1e6 m");
+          def.name = single ? b.name : b.name + "[" + std::to_string(copy) + "]";
+          if (b.kind != BodyKind::kAnimated) def.pose = copy_pose(b, copy, Vec3(i, j, k));
+          if (def.pose.position.cwiseAbs().maxCoeff() > scene::kMaxLength) {
+            d_.error(child_pointer(pointer, "array"), "copy " + def.name + " would lie beyond ±1e6 m");
             return;
           }
-          place(body, pose, com, b);
-          const int index = static_cast<int>(world_.bodies.size());
-          if (!check_mass(body, pointer)) {
-            bodies_.define(body.name, -1, pointer, d_);
+          const int index = static_cast<int>(builder_.world().bodies.size());
+          if (!bodies_.define(def.name, index, pointer, d_)) return;  // one clash is enough to report
+          if (!builder_.add_body(def, pointer).valid()) {
+            bodies_.invalidate(def.name);
             return;
           }
-          if (!bodies_.define(body.name, index, pointer, d_)) return;  // one clash is enough to report
-          world_.bodies.push_back(std::move(body));
-          body_pointers_.push_back(pointer);
         }
       }
     }
   }
 
-  // Sets the state from the pose of the shape's own frame: the body's x is
-  // its centre of mass, x = x_user + R c with c the centre in the user frame.
-  void place(Body& body, const Pose& user_pose, const Vec3& com, const BodyEntry& b) {
-    world_.assign_mass(body);
-    if (body.kind == BodyKind::kAnimated) {
-      // The path of the centre of mass: each key moved by R_key c.
-      const ScenePath& source = scene_paths_[static_cast<size_t>(b.path)];
-      std::vector<Keyframe> keys = source.keys;
-      for (Keyframe& key : keys) key.pose.position += key.pose.orientation * com;
-      body.path = static_cast<int>(world_.paths.size());
-      world_.paths.emplace_back(std::move(keys), source.interpolation);
-      const PathSample start = world_.paths.back().sample(0.0);
-      body.x = start.pose.position;
-      body.q = start.pose.orientation;
-      body.kinematic_v = start.velocity;
-      body.kinematic_omega = start.angular_velocity;
-      return;
+  // The pose of the shape's own frame of copy `copy` at `cell` of an array.
+  static Pose copy_pose(const BodyEntry& b, int copy, const Vec3& cell) {
+    Pose pose = b.pose;
+    pose.position += cell.cwiseProduct(b.spacing);
+    if (b.jitter_position > 0.0 || b.jitter_radians > 0.0) {
+      const std::uint64_t stream = static_cast<std::uint64_t>(copy) * 8;
+      const Vec3 offset(jitter_unit(b.seed, stream), jitter_unit(b.seed, stream + 1), jitter_unit(b.seed, stream + 2));
+      Vec3 axis(jitter_unit(b.seed, stream + 3), jitter_unit(b.seed, stream + 4), jitter_unit(b.seed, stream + 5));
+      axis = axis.norm() > 1e-3 ? Vec3(axis.normalized()) : Vec3::UnitZ();
+      const double angle = b.jitter_radians * jitter_unit(b.seed, stream + 6);
+      pose.position += b.jitter_position * offset;
+      pose.orientation = (Quat(Eigen::AngleAxisd(angle, axis)) * pose.orientation).normalized();
     }
-    body.q = user_pose.orientation;
-    body.x = user_pose.position + body.q * com;
-    if (body.is_dynamic()) {
-      // Momenta of section 2.1: p = m v, l = I_world ω with I_world = R I Rᵀ.
-      body.p = body.mass * b.velocity;
-      body.l = body.inertia_world() * b.angular_velocity;
-    }
-  }
-
-  bool check_mass(const Body& body, const std::string& pointer) {
-    if (!body.is_dynamic()) return true;
-    if (!(body.mass > 0.0) || !std::isfinite(body.mass) || !body.inv_inertia.allFinite() ||
-        !body.inertia.allFinite()) {
-      d_.error(pointer, "mass must be positive and finite, got " + scene::describe(Json(body.mass)) +
-                            " (density × volume of the shape; check both)");
-      return false;
-    }
-    if (!body.p.allFinite() || !body.l.allFinite() || !body.x.allFinite()) {
-      d_.error(pointer, "its momentum or position overflows: velocity or position is too large");
-      return false;
-    }
-    return true;
+    return pose;
   }
 
   void read_joint(const Json& value, const std::string& pointer) {
@@ -454,51 +398,23 @@ class SceneReader {
       ends[i] = bodies_.find((*list)[i], child_pointer(r.pointer("bodies"), i), d_);
     }
     if (!point || !ends[0] || (list->size() == 2 && !ends[1])) return;
-    if (ends[0] == ends[1]) {
-      d_.error(r.pointer("bodies"), "a joint links two different bodies");
-      return;
-    }
-    const Body& a = world_.bodies[static_cast<size_t>(*ends[0])];
-    const Body* b = ends[1] ? &world_.bodies[static_cast<size_t>(*ends[1])] : nullptr;
-    if (!a.is_dynamic() && (b == nullptr || !b->is_dynamic())) {
-      d_.error(r.pointer("bodies"), "a joint needs at least one dynamic body");
-      return;
-    }
-    // The common point in each body's coordinates (section 3.3): q_body = Rᵀ (q - x).
-    Joint joint;
-    joint.body_a = *ends[0];
-    joint.anchor_a = a.pose().apply_inverse(*point);
-    if (b != nullptr) {
-      joint.body_b = *ends[1];
-      joint.anchor_b = b->pose().apply_inverse(*point);
-    } else {
-      joint.anchor_b = *point;
-    }
-    world_.joints.push_back(joint);
+    builder_.add_joint(JointDef{BodyId{*ends[0]}, BodyId{ends[1].value_or(-1)}, *point}, pointer);
   }
 
   void read_event(const Json& value, const std::string& pointer) {
     const ObjectReader r(value, pointer, d_, {"type", "frame", "center", "radius", "impulse"});
     const std::optional<int> type = r.choice("type", {"blast"}, true);
-    BlastEvent e;
     const std::optional<int> frame = r.integer("frame", 0, INT_MAX);
     const std::optional<Vec3> center = r.vec3("center", Range::kCoordinate);
     const std::optional<double> radius = r.number("radius", Range::kPositive);
     const std::optional<double> impulse = r.number("impulse", Range::kNonNegative);
     if (!type || !frame || !center || !radius || !impulse) return;
-    e.frame = *frame;
-    e.center = *center;
-    e.radius = *radius;
-    e.impulse = *impulse;
-    world_.events.push_back(e);
+    builder_.add_blast(BlastEvent{*frame, *center, *radius, *impulse}, pointer);
   }
 
   Diagnostics& d_;
-  std::filesystem::path base_dir_;
-  World world_;
+  scene::SceneBuilder builder_;
   NameTable materials_{"material"}, shapes_{"shape"}, paths_{"path"}, bodies_{"body"};
-  std::vector<ScenePath> scene_paths_;
-  std::vector<std::string> body_pointers_;  // of each body's "bodies" entry
 };
 
 // Reads `json` into a world, or nothing with the problems in `d`.
@@ -516,7 +432,7 @@ Result<LoadedScene> read_scene_text(std::string_view json, const std::filesystem
                                     const std::string& display_name) {
   Diagnostics d(display_name);
   std::optional<World> world = read_scene(json, base_dir, d, display_name);
-  if (!world) return Error{d.message()};
+  if (!world) return d.to_error();
   return LoadedScene{std::move(*world), d.warnings()};
 }
 
@@ -552,14 +468,14 @@ SceneCheck check_scene_file(const std::filesystem::path& path) {
 
 Result<LoadedScene> read_scene_file(const std::filesystem::path& path) {
   SceneCheck check = check_scene_file(path);
-  if (!check.world) return Error{check.message};
+  if (!check.world) return scene::error_of(check.message, check.errors);
   return LoadedScene{std::move(*check.world), std::move(check.warnings)};
 }
 
 namespace {
 
 Result<World> world_of(Result<LoadedScene> loaded) {
-  if (!loaded) return Error{loaded.error()};
+  if (!loaded) return loaded.failure();
   return std::move(loaded).value().world;
 }
 

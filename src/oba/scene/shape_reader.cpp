@@ -1,25 +1,15 @@
 #include "oba/scene/shape_reader.h"
 
-#include <cmath>
-#include <cstdio>
-#include <numbers>
 #include <vector>
 
-#include "oba/geometry/mass_properties.h"
 #include "oba/scene/field_reader.h"
-#include "oba/scene/obj_file.h"
-#include "oba/scene/stl_file.h"
+#include "oba/scene/shape_builder.h"
 
 namespace oba::scene {
 namespace {
 
 constexpr std::string_view kTypes[] = {"box", "prism", "sphere", "hull", "obj", "stl", "compound"};
 enum Type { kBox, kPrism, kSphere, kHull, kObj, kStl, kCompound };
-
-// A hull this much larger than the faces' own volume is a part that is not
-// convex: beyond the rounding of a convex mesh's written coordinates, and
-// small against the mass a real hollow adds.
-constexpr double kNonConvexTolerance = 1e-3;
 
 std::string type_list() {
   std::string all;
@@ -47,98 +37,16 @@ std::vector<std::string_view> allowed_keys(Type type, bool top_level) {
   return keys;
 }
 
-// The hull of `points`, placed by `pose`; reports why not at `pointer`.
-bool add_hull(const std::vector<Vec3>& points, const Pose& pose, const std::string& pointer,
-              const std::string& what, Diagnostics& d, std::vector<ConvexPart>& parts) {
-  if (points.size() > static_cast<size_t>(kMaxHullPoints)) {
-    d.error(pointer, what + std::to_string(points.size()) + " points is more than the " +
-                         std::to_string(kMaxHullPoints) + " a convex part may have");
-    return false;
-  }
-  Result<ConvexPolyhedron> hull = ConvexPolyhedron::from_points(points);
-  if (!hull) {
-    d.error(pointer, what + "degenerate hull: " + hull.error());
-    return false;
-  }
-  parts.push_back(ConvexPart::make_polyhedron(hull.value().transformed(pose)));
-  return true;
-}
+// The definition of a shape being read, each part with its pointer.
+struct ShapeReading {
+  ShapeDef def;
+  std::vector<std::string> part_pointers;
+};
 
-std::string volume_text(double cubic_metres) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g m³", cubic_metres);
-  return text;
-}
-
-// Warns when the hull of `part` (just added, `scale` applied) is larger than
-// the volume its faces enclose: the part is not convex, and the simulation
-// gives it the hull's volume and mass.
-void warn_if_not_convex(const MeshPart& part, double scale, const ConvexPart& hull, const std::string& pointer,
-                        const std::string& label, Diagnostics& d) {
-  if (!part.enclosed_volume) return;
-  const double mesh = *part.enclosed_volume * scale * scale * scale;
-  const double added = polyhedron_moments(hull.polyhedron).volume - mesh;
-  if (!(added > kNonConvexTolerance * mesh)) return;
-  char percent[32];
-  std::snprintf(percent, sizeof percent, "%.1f%%", 100.0 * added / mesh);
-  d.warning(pointer, label + " is not convex: it is simulated as its convex hull, which adds " + volume_text(added) +
-                         " (" + percent + ") to its " + volume_text(mesh) +
-                         " and as much mass; split it into convex parts (objects or groups in an OBJ file, solids "
-                         "in an STL file; docs/scene-format.md, Mesh files)");
-}
-
-// The parts of a mesh file: an OBJ file (`type` "obj") or an STL file ("stl").
-bool read_mesh_parts(const ObjectReader& r, Type type, const Pose& pose, const std::filesystem::path& base_dir,
-                     std::vector<ConvexPart>& parts) {
-  Diagnostics& d = r.diagnostics();
-  const std::optional<std::string> file = r.string("file");
-  const double scale = r.number_or("scale", 1.0, Range::kPositive);
-  if (!file) return false;
-  const char* format = type == kObj ? "OBJ" : "STL";
-  if (file->empty()) {
-    d.error(r.pointer("file"), std::string("must name an ") + format + " file, got \"\"");
-    return false;
-  }
-  const std::filesystem::path path = base_dir / *file;
-  Result<std::vector<MeshPart>> mesh = type == kObj ? read_obj_file(path, path.string())
-                                                   : read_stl_file(path, path.string());
-  if (!mesh) {
-    d.error(r.pointer("file"), mesh.error());
-    return false;
-  }
-  if (mesh.value().size() > static_cast<size_t>(kMaxShapeParts)) {
-    d.error(r.pointer("file"), path.string() + ": " + std::to_string(mesh.value().size()) +
-                                   " parts is more than the " + std::to_string(kMaxShapeParts) +
-                                   " a shape may have");
-    return false;
-  }
-  bool ok = true;
-  for (MeshPart& part : mesh.value()) {
-    const std::string label = path.string() + ": part '" + part.name + "'" +
-                              (part.line > 0 ? " (line " + std::to_string(part.line) + ")" : "");
-    const std::string what = label + ": ";
-    bool in_range = true;
-    for (Vec3& p : part.points) {
-      p *= scale;
-      in_range = in_range && p.cwiseAbs().maxCoeff() <= kMaxLength;
-    }
-    if (!in_range) {
-      d.error(r.pointer("scale"), what + "scaled points reach beyond ±1e6 m");
-      ok = false;
-      continue;
-    }
-    if (add_hull(part.points, pose, r.pointer("file"), what, d, parts)) {
-      warn_if_not_convex(part, scale, parts.back(), r.pointer("file"), label, d);
-    } else {
-      ok = false;
-    }
-  }
-  return ok;
-}
-
-// Reads one shape or compound part into `parts` (a compound adds several).
-bool read_parts(const Json& value, const std::string& pointer, const std::filesystem::path& base_dir,
-                bool top_level, Diagnostics& d, std::vector<ConvexPart>& parts, std::optional<std::string>* name) {
+// Reads one shape or compound part into `reading` (a compound adds one part
+// for each of its own); false when a problem was reported.
+bool read_parts(const Json& value, const std::string& pointer, bool top_level, Diagnostics& d, ShapeReading& reading,
+                std::optional<std::string>* name) {
   if (!value.is_object()) {
     d.error(pointer, "must be an object, got " + describe(value));
     return false;
@@ -167,40 +75,31 @@ bool read_parts(const Json& value, const std::string& pointer, const std::filesy
 
   const ObjectReader r(value, pointer, d, allowed_keys(static_cast<Type>(type), top_level));
   if (name != nullptr) *name = r.string("name");
-  Pose pose;
+  PartDef part;
   if (!top_level) {
-    pose.position = r.vec3_or("position", Vec3::Zero(), Range::kCoordinate);
-    pose.orientation = r.orientation_or("orientation", Quat::Identity());
+    part.pose.position = r.vec3_or("position", Vec3::Zero(), Range::kCoordinate);
+    part.pose.orientation = r.orientation_or("orientation", Quat::Identity());
   }
-  const size_t before = d.count();
   switch (static_cast<Type>(type)) {
     case kBox: {
       const std::optional<Vec3> h = r.vec3("half_extents", Range::kLength);
       if (!h) return false;
-      std::vector<Vec3> corners;
-      for (int i = 0; i < 8; ++i) {
-        corners.emplace_back((i & 1) ? h->x() : -h->x(), (i & 2) ? h->y() : -h->y(), (i & 4) ? h->z() : -h->z());
-      }
-      return add_hull(corners, pose, r.pointer("half_extents"), "", d, parts) && d.count() == before;
+      part = PartDef::box(*h, part.pose);
+      break;
     }
     case kPrism: {
       const std::optional<int> sides = r.integer("sides", 3, 1000);
       const std::optional<double> radius = r.number("radius", Range::kLength);
       const std::optional<double> half_height = r.number("half_height", Range::kLength);
       if (!sides || !radius || !half_height) return false;
-      std::vector<Vec3> corners;
-      for (int i = 0; i < *sides; ++i) {
-        const double angle = 2.0 * std::numbers::pi * i / *sides;
-        corners.emplace_back(*radius * std::cos(angle), *radius * std::sin(angle), -*half_height);
-        corners.emplace_back(*radius * std::cos(angle), *radius * std::sin(angle), *half_height);
-      }
-      return add_hull(corners, pose, r.pointer(), "", d, parts) && d.count() == before;
+      part = PartDef::prism(*sides, *radius, *half_height, part.pose);
+      break;
     }
     case kSphere: {
       const std::optional<double> radius = r.number("radius", Range::kLength);
       if (!radius) return false;
-      parts.push_back(ConvexPart::make_sphere(pose.position, *radius));
-      return d.count() == before;
+      part = PartDef::sphere(*radius, part.pose);
+      break;
     }
     case kHull: {
       const Json* points = r.get("points", true);
@@ -211,12 +110,19 @@ bool read_parts(const Json& value, const std::string& pointer, const std::filesy
                                                 Range::kCoordinate, d);
         if (p) cloud.push_back(*p);
       }
-      if (d.count() != before) return false;
-      return add_hull(cloud, pose, r.pointer("points"), "", d, parts);
+      part = PartDef::hull(std::move(cloud), part.pose);
+      break;
     }
     case kObj:
-    case kStl:
-      return read_mesh_parts(r, static_cast<Type>(type), pose, base_dir, parts) && d.count() == before;
+    case kStl: {
+      const std::optional<std::string> file = r.string("file");
+      const double scale = r.number_or("scale", 1.0, Range::kPositive);
+      if (!file) return false;
+      part.kind = type == kObj ? PartDef::Kind::kObj : PartDef::Kind::kStl;
+      part.file = *file;
+      part.scale = scale;
+      break;
+    }
     case kCompound: {
       const Json* list = r.get("parts", true);
       if (list == nullptr || !check_array(*list, r.pointer("parts"), d)) return false;
@@ -231,70 +137,25 @@ bool read_parts(const Json& value, const std::string& pointer, const std::filesy
       }
       bool ok = true;
       for (size_t i = 0; i < list->size(); ++i) {
-        ok = read_parts((*list)[i], child_pointer(r.pointer("parts"), i), base_dir, false, d, parts, nullptr) && ok;
+        ok = read_parts((*list)[i], child_pointer(r.pointer("parts"), i), false, d, reading, nullptr) && ok;
       }
-      return ok && d.count() == before;
+      return ok;
     }
   }
-  return false;
-}
-
-// The number of polyhedra inclusion–exclusion would intersect, counted up
-// to `limit` over the cliques of overlapping bounding boxes: a superset of
-// the non-empty intersections Shape::build visits.
-int count_intersections(const std::vector<Eigen::AlignedBox3d>& boxes, const Eigen::AlignedBox3d& current,
-                        size_t next, int limit) {
-  int count = 0;
-  for (size_t j = next; j < boxes.size() && count <= limit; ++j) {
-    const Eigen::AlignedBox3d both = current.intersection(boxes[j]);
-    if (both.isEmpty()) continue;
-    count += 1 + count_intersections(boxes, both, j + 1, limit - count);
-  }
-  return count;
+  reading.def.parts.push_back(std::move(part));
+  reading.part_pointers.push_back(pointer);
+  return true;
 }
 
 }  // namespace
 
-ShapeEntry read_shape(const Json& value, const std::string& pointer, const std::filesystem::path& base_dir,
-                      Diagnostics& d) {
+ShapeEntry read_shape(const Json& value, const std::string& pointer, Diagnostics& d) {
   ShapeEntry entry;
-  std::vector<ConvexPart> parts;
-  if (!read_parts(value, pointer, base_dir, true, d, parts, &entry.name)) return entry;
-  if (parts.size() > static_cast<size_t>(kMaxShapeParts)) {
-    d.error(pointer, std::to_string(parts.size()) + " parts is more than the " + std::to_string(kMaxShapeParts) +
-                         " a shape may have");
-    return entry;
-  }
-
-  std::vector<Eigen::AlignedBox3d> boxes;
-  for (const ConvexPart& part : parts) {
-    if (part.is_sphere()) continue;
-    Eigen::AlignedBox3d box;
-    for (const Vec3& v : part.polyhedron.vertices()) box.extend(v);
-    boxes.push_back(box);
-  }
-  int intersections = 0;
-  for (size_t i = 0; i < boxes.size() && intersections <= kMaxPartIntersections; ++i) {
-    intersections += count_intersections(boxes, boxes[i], i + 1, kMaxPartIntersections - intersections);
-  }
-  if (intersections > kMaxPartIntersections) {
-    d.error(pointer, "its parts overlap too much: the exact mass of their union would need more than " +
-                         std::to_string(kMaxPartIntersections) +
-                         " intersections of parts; make the parts overlap less (touching is fine)");
-    return entry;
-  }
-
-  Result<Shape> shape = Shape::build(std::move(parts));
-  if (!shape) {
-    d.error(pointer, shape.error());
-    return entry;
-  }
-  const double volume = shape.value().volume();
-  if (!(volume > 0.0) || !std::isfinite(volume) || !std::isfinite(shape.value().diameter())) {
-    d.error(pointer, "has no volume that can be computed (volume " + std::to_string(volume) + ")");
-    return entry;
-  }
-  entry.shape = std::move(shape).value();
+  ShapeReading reading;
+  const size_t before = d.count();
+  if (!read_parts(value, pointer, true, d, reading, &entry.name) || d.count() != before) return entry;
+  entry.def = std::move(reading.def);
+  entry.part_pointers = std::move(reading.part_pointers);
   return entry;
 }
 

@@ -11,7 +11,7 @@ add_library(oba_sim STATIC
   momentum_update.cpp
   acceleration_update.cpp
   retroactive_detection.cpp
-  simulation.cpp)
+  frame_loop.cpp)
 # oneTBB (Debian's libtbb-dev) runs the islands of a frame on all cores.
 find_package(TBB REQUIRED)
 target_link_libraries(oba_sim PUBLIC oba_world oba_collision oba_qp PRIVATE TBB::tbb)

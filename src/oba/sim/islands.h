@@ -14,7 +14,7 @@
 namespace oba {
 
 // A union-find forest over the bodies of a world: the islands of a frame,
-// and the groups of the energy guard (Simulation), are its trees.
+// and the groups of the energy guard (FrameLoop), are its trees.
 class BodyGroups {
  public:
   // Each of `bodies` bodies alone in its group.

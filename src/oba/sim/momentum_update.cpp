@@ -191,7 +191,7 @@ MomentumUpdateStats MomentumUpdate::apply(World& world, std::span<const collisio
   // rest: in a settled pile of 100 cubes the friction solve ends at 1e-14 J
   // where the optimum is 0, and a relative test alone sent every such frame
   // on to the frictionless solve. What this lets through, the frame's
-  // energy guard takes back (Simulation::limit_group_energy).
+  // energy guard takes back (FrameLoop::limit_group_energy).
   double mass = 0.0;
   for (int b : bodies_.bodies()) mass += world.bodies[static_cast<size_t>(b)].mass;
   const double rounding = 0.5 * mass * kStaticVelocity * kStaticVelocity;

@@ -6,7 +6,7 @@
 namespace oba {
 
 struct Material {
-  std::string name;
+  std::string name{};
   double friction = 0.3;     // Coulomb coefficient μ of equation (14)
   double restitution = 0.3;  // coefficient ε of the bounce rule (20)
   double density = 800.0;    // kg/m³ (the paper's wood, section 4)

@@ -5,7 +5,7 @@
 //     apply impulses
 //     calculate new body accelerations
 //
-// `Simulation::step` advances the world by one frame time Δt. Each stage is
+// `FrameLoop::step` advances the world by one frame time Δt. Each stage is
 // timed separately into FrameStats. How velocities, accelerations and targets
 // connect from one frame to the next is in docs/contact-response.md.
 //
@@ -32,12 +32,12 @@
 
 namespace oba {
 
-class Simulation {
+class FrameLoop {
  public:
   // The world must outlive the simulation. The accelerations at the start
   // come from the acceleration QP on the contacts at the start.
-  explicit Simulation(World& world);
-  ~Simulation();
+  explicit FrameLoop(World& world);
+  ~FrameLoop();
 
   FrameStats step();
 
@@ -150,7 +150,7 @@ class Simulation {
   std::vector<char> moving_, wake_, near_animated_, island_awake_;  // per body
   std::vector<char> animated_moving_;  // per body: animated and moving this frame (move_animated_bodies)
   std::vector<int> calm_;               // per body: frames in a row below the sleep speeds
-  std::vector<int> owner_;       // per body: its island, kCannotMove or kAsleep (simulation.cpp)
+  std::vector<int> owner_;       // per body: its island, kCannotMove or kAsleep (frame_loop.cpp)
   std::vector<int> spare_by_first_;  // per body: the spare worker whose island it was first of, or -1
   // merge_islands' copies of the islands before a merge.
   std::vector<int> owner_before_merge_;

@@ -1,4 +1,4 @@
-#include "oba/sim/simulation.h"
+#include "oba/sim/frame_loop.h"
 
 #include <algorithm>
 #include <chrono>
@@ -38,7 +38,7 @@ int resolve_threads(int setting) {
 
 }  // namespace
 
-struct Simulation::Worker {
+struct FrameLoop::Worker {
   explicit Worker(qp::Backend backend) : position(backend), momentum(backend), acceleration(backend) {}
   PositionUpdate position;
   MomentumUpdate momentum;
@@ -65,7 +65,7 @@ struct Simulation::Worker {
   }
 };
 
-struct Simulation::Pool {
+struct FrameLoop::Pool {
   // TBB allows as many threads as cores unless told otherwise: asked for
   // more, a run gets them (the results do not change either way).
   explicit Pool(int threads)
@@ -74,15 +74,15 @@ struct Simulation::Pool {
   tbb::task_arena arena;
 };
 
-Simulation::~Simulation() = default;
+FrameLoop::~FrameLoop() = default;
 
-void Simulation::wake_all() {
+void FrameLoop::wake_all() {
   awake_.resize(world_.bodies.size());
   for (size_t i = 0; i < world_.bodies.size(); ++i) awake_[i] = world_.bodies[i].is_dynamic() ? 1 : 0;
   calm_.assign(world_.bodies.size(), 0);
 }
 
-void Simulation::reset_caches() {
+void FrameLoop::reset_caches() {
   position_.reset_caches();
   for (auto* list : {&workers_, &spare_}) {
     for (std::unique_ptr<Worker>& w : *list) w->forget();
@@ -95,7 +95,7 @@ void Simulation::reset_caches() {
   wake_all();
 }
 
-Simulation::Simulation(World& world)
+FrameLoop::FrameLoop(World& world)
     : world_(world),
       position_(qp::parse_backend(world.settings.solver.qp_backend)),
       retroactive_(qp::parse_backend(world.settings.solver.qp_backend)) {
@@ -110,7 +110,7 @@ Simulation::Simulation(World& world)
   wake_all();
 }
 
-void Simulation::set_qp_log(QpLog* log) {
+void FrameLoop::set_qp_log(QpLog* log) {
   log_ = log;
   position_.set_log(log);
   retroactive_.set_log(log);
@@ -119,7 +119,7 @@ void Simulation::set_qp_log(QpLog* log) {
   }
 }
 
-void Simulation::for_islands(std::span<const int> which, const std::function<void(int)>& fn) {
+void FrameLoop::for_islands(std::span<const int> which, const std::function<void(int)>& fn) {
   // A QP log records in island order: with one, the islands run in turn.
   if (pool_ == nullptr || log_ != nullptr || which.size() < 2) {
     for (int k : which) fn(k);
@@ -137,7 +137,7 @@ void Simulation::for_islands(std::span<const int> which, const std::function<voi
   });
 }
 
-void Simulation::apply_scripted_events() {
+void FrameLoop::apply_scripted_events() {
   for (const BlastEvent& e : world_.events) {
     if (e.frame != world_.frame) continue;
     for (Body& b : world_.bodies) {
@@ -153,7 +153,7 @@ void Simulation::apply_scripted_events() {
   }
 }
 
-void Simulation::move_animated_bodies(double time) {
+void FrameLoop::move_animated_bodies(double time) {
   animated_moving_.assign(world_.bodies.size(), 0);
   for (size_t i = 0; i < world_.bodies.size(); ++i) {
     Body& b = world_.bodies[i];
@@ -173,7 +173,7 @@ void Simulation::move_animated_bodies(double time) {
   }
 }
 
-AccelerationUpdateStats Simulation::correct_jointed_velocities(Worker& w, const Island& island, double dt) {
+AccelerationUpdateStats FrameLoop::correct_jointed_velocities(Worker& w, const Island& island, double dt) {
   const std::vector<std::pair<Vec3, Vec3>>& before = accelerations_before_;
   // The accelerations of the linked bodies at the new positions, from the
   // joint rows alone (the contacts are braced by the momentum update next).
@@ -192,7 +192,7 @@ AccelerationUpdateStats Simulation::correct_jointed_velocities(Worker& w, const 
   return joint_stats;
 }
 
-int Simulation::limit_group_energy(const Worker& w, const Island& island) {
+int FrameLoop::limit_group_energy(const Worker& w, const Island& island) {
   // Linked only through dynamic bodies: a floor does not join the bodies on
   // it. A group touching an animated body is exempt, since the animator's
   // path may do work on it. The per-body arrays were reset for the frame;
@@ -246,7 +246,7 @@ int Simulation::limit_group_energy(const Worker& w, const Island& island) {
   return scaled;
 }
 
-void Simulation::wake_linked_groups() {
+void FrameLoop::wake_linked_groups() {
   const size_t n = world_.bodies.size();
   island_awake_.assign(n, 0);
   for (size_t i = 0; i < n; ++i) {
@@ -260,7 +260,7 @@ void Simulation::wake_linked_groups() {
   }
 }
 
-void Simulation::build_islands() {
+void FrameLoop::build_islands() {
   const size_t n = world_.bodies.size();
   const SolverSettings& s = world_.settings.solver;
   poses_.resize(n);
@@ -321,7 +321,7 @@ void Simulation::build_islands() {
   }
 }
 
-std::unique_ptr<Simulation::Worker> Simulation::take_worker() {
+std::unique_ptr<FrameLoop::Worker> FrameLoop::take_worker() {
   if (spare_.empty()) {
     auto w = std::make_unique<Worker>(qp::parse_backend(world_.settings.solver.qp_backend));
     w->set_log(log_);
@@ -334,13 +334,13 @@ std::unique_ptr<Simulation::Worker> Simulation::take_worker() {
   return w;
 }
 
-const std::vector<int>& Simulation::every_island() {
+const std::vector<int>& FrameLoop::every_island() {
   all_islands_.resize(islands_.size());
   for (size_t k = 0; k < islands_.size(); ++k) all_islands_[k] = static_cast<int>(k);
   return all_islands_;
 }
 
-void Simulation::assign_workers() {
+void FrameLoop::assign_workers() {
   for (std::unique_ptr<Worker>& w : workers_) {
     if (w != nullptr) spare_.push_back(std::move(w));
   }
@@ -368,7 +368,7 @@ void Simulation::assign_workers() {
   }
 }
 
-void Simulation::solve_positions(std::span<const int> which, FrameStats& stats) {
+void FrameLoop::solve_positions(std::span<const int> which, FrameStats& stats) {
   // The islands' caches come from the store, by pair (close_pairs.h), and go back after.
   // A body of an island not solved now keeps its pairs' caches in the store, as a sleeping one does.
   lend_owner_.assign(owner_.size(), kAsleep);
@@ -396,7 +396,7 @@ void Simulation::solve_positions(std::span<const int> which, FrameStats& stats) 
   }
 }
 
-const std::vector<int>& Simulation::merge_islands() {
+const std::vector<int>& FrameLoop::merge_islands() {
   const size_t n = world_.bodies.size();
   dirty_.clear();
   link_scope_.clear();
@@ -465,7 +465,7 @@ const std::vector<int>& Simulation::merge_islands() {
   return dirty_;
 }
 
-void Simulation::respond(int k, double dt) {
+void FrameLoop::respond(int k, double dt) {
   const Island& island = islands_[static_cast<size_t>(k)];
   Worker& w = *workers_[static_cast<size_t>(k)];
   w.contacts = w.position.find_contacts(world_);
@@ -477,7 +477,7 @@ void Simulation::respond(int k, double dt) {
   w.acceleration_stats = w.acceleration.apply(world_, w.contacts, island.joints, island.bodies);
 }
 
-void Simulation::update_sleep() {
+void FrameLoop::update_sleep() {
   const SolverSettings& s = world_.settings.solver;
   // The hybrid's retroactive detection moves every body itself: no sleep there.
   const bool can_sleep = s.sleep.enabled && s.hybrid_max_collisions == 0;
@@ -501,7 +501,7 @@ void Simulation::update_sleep() {
   }
 }
 
-void Simulation::set_targets(double dt, FrameStats& stats) {
+void FrameLoop::set_targets(double dt, FrameStats& stats) {
   // Targets: where free flight takes each awake dynamic body (section 3.1),
   // or, in the hybrid, where retroactive detection does (section 3.5); the
   // momenta at the end of that flight are the velocities before impulses.
@@ -530,7 +530,7 @@ void Simulation::set_targets(double dt, FrameStats& stats) {
   stats.qps += rd.qps;
 }
 
-void Simulation::update_positions(FrameStats& stats) {
+void FrameLoop::update_positions(FrameStats& stats) {
   build_islands();
   assign_workers();
   const size_t n = world_.bodies.size();
@@ -571,7 +571,7 @@ void Simulation::update_positions(FrameStats& stats) {
   }
 }
 
-void Simulation::respond_islands(double dt, FrameStats& stats) {
+void FrameLoop::respond_islands(double dt, FrameStats& stats) {
   const size_t n = world_.bodies.size();
   energy_groups_.reset(n);
   exempt_.assign(n, 0);
@@ -608,7 +608,7 @@ void Simulation::respond_islands(double dt, FrameStats& stats) {
   stats.momentum_seconds = last_momentum_.seconds;
 }
 
-FrameStats Simulation::step() {
+FrameStats FrameLoop::step() {
   const Clock::time_point start = Clock::now();
   const double dt = world_.settings.frame_time;
   const size_t n = world_.bodies.size();

@@ -1,0 +1,42 @@
+// What an oba::Scene holds: a SceneBuilder and the diagnostics of the call
+// under way. Not installed: the API's own files and the in-tree Python
+// package see it, a program embedding oba does not.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "oba/api/scene.h"
+#include "oba/scene/diagnostics.h"
+#include "oba/scene/scene_builder.h"
+
+namespace oba {
+
+struct Scene::Impl {
+  explicit Impl(std::filesystem::path dir);
+  Impl(const Impl& other);
+  Impl& operator=(const Impl&) = delete;
+
+  static Impl& of(Scene& scene) { return *scene.impl_; }
+  static const Impl& of(const Scene& scene) { return *scene.impl_; }
+
+  // Runs one add of the builder with diagnostics of its own: its problems
+  // as the error (the builder leaves the world as it was), its warnings kept.
+  template <typename Add>
+  auto checked(Add add) -> Result<decltype(add())> {
+    diagnostics = scene::Diagnostics(builder.world().name);
+    auto id = add();
+    for (const SceneWarning& w : diagnostics.warnings()) warnings.push_back(Diagnostic{w.pointer, w.message});
+    if (!diagnostics.empty()) return diagnostics.to_error();
+    return id;
+  }
+
+  std::filesystem::path base_dir;
+  scene::Diagnostics diagnostics{"scene"};  // the builder reports here
+  scene::SceneBuilder builder;
+  std::vector<Diagnostic> warnings;
+  int paths = 0;  // the paths added in code (a loaded scene's are not addressable)
+};
+
+}  // namespace oba

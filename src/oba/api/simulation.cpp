@@ -1,0 +1,259 @@
+#include "oba/api/simulation.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "oba/api/scene_impl.h"
+#include "oba/collision/close_pairs.h"
+#include "oba/io/checkpoint.h"
+#include "oba/io/run_outputs.h"
+#include "oba/sim/frame_loop.h"
+#include "oba/world/state_hash.h"
+
+namespace oba {
+namespace {
+
+bool finite(const BodyState& s) {
+  return s.position.allFinite() && s.orientation.coeffs().allFinite() && s.velocity.allFinite() &&
+         s.angular_velocity.allFinite();
+}
+
+BodyState state_of(const Body& b) { return BodyState{b.x, b.q, b.velocity(), b.angular_velocity()}; }
+
+}  // namespace
+
+struct Simulation::Impl {
+  explicit Impl(World w) : world(std::move(w)), loop(std::make_unique<FrameLoop>(world)) {
+    initial = capture_checkpoint(world);
+  }
+
+  bool has(BodyId id) const { return id.valid() && static_cast<size_t>(id.index) < world.bodies.size(); }
+  const Body& body(BodyId id) const { return world.bodies[static_cast<size_t>(id.index)]; }
+  Error no_body(BodyId id) const {
+    return Error{"no body has id " + std::to_string(id.index) + " (the scene has " +
+                 std::to_string(world.bodies.size()) + ")"};
+  }
+
+  // The frame loop anew on the present state, as a simulation started from
+  // it: accelerations from its contacts, no warm starts.
+  void restart() { loop = std::make_unique<FrameLoop>(world); }
+
+  // After a write that moved bodies: the check of a scene's start
+  // (collision::find_overlaps at the contact tolerance, as the loader's);
+  // on an overlap, puts `before` back and says which bodies.
+  Status refuse_overlaps(const std::string& what, const Checkpoint& before) {
+    const std::vector<collision::Overlap> overlaps =
+        collision::find_overlaps(world, world.settings.solver.contact_tolerance);
+    if (overlaps.empty()) return Done{};
+    const collision::Overlap& o = overlaps.front();
+    std::ostringstream m;
+    m.precision(3);
+    m << what << ": body '" << world.bodies[static_cast<size_t>(o.body_a)].name << "' would overlap body '"
+      << world.bodies[static_cast<size_t>(o.body_b)].name << "' by " << o.depth << " m (" << overlaps.size()
+      << " overlapping pair" << (overlaps.size() == 1 ? "" : "s") << "); the state is unchanged";
+    (void)restore_checkpoint(before, world);
+    return Error{m.str()};
+  }
+
+  // The state now; the warm starts are dropped, as `oba run
+  // --checkpoint-every` drops them, so that this run and any restored from
+  // the checkpoint compute the same frames.
+  Checkpoint take_checkpoint() {
+    Checkpoint c = capture_checkpoint(world);
+    c.scene = world.name;
+    c.frames_total = world.settings.frames;
+    loop->reset_caches();
+    return c;
+  }
+
+  World world;
+  std::unique_ptr<FrameLoop> loop;
+  Checkpoint initial;
+  std::optional<RunOutputs> outputs;
+  FrameStats last;
+};
+
+Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Simulation::~Simulation() {
+  // A simulation dropped without write_animation() still leaves its animation.
+  if (impl_ && impl_->outputs) (void)impl_->outputs->write_glb();
+}
+Simulation::Simulation(Simulation&& other) noexcept = default;
+Simulation& Simulation::operator=(Simulation&& other) noexcept = default;
+
+Result<Simulation> Simulation::create(const Scene& scene) {
+  const Scene::Impl& s = Scene::Impl::of(scene);
+  scene::Diagnostics d(s.builder.world().name);
+  scene::SceneBuilder builder = s.builder;
+  builder.report_to(d);
+  std::optional<World> world = builder.finish();
+  if (!world) return d.to_error();
+  return Simulation(std::make_unique<Impl>(std::move(*world)));
+}
+
+Status Simulation::record(const std::filesystem::path& dir, bool contacts) {
+  if (impl_->outputs) return Error{"record: the simulation already records into " + impl_->outputs->dir().string()};
+  Result<RunOutputs> created = RunOutputs::create(dir, impl_->world, FrameStats::kColumns, contacts);
+  if (!created) return created.failure();
+  impl_->outputs.emplace(std::move(created).value());
+  return Done{};
+}
+
+Status Simulation::write_animation() const {
+  if (!impl_->outputs) return Error{"write_animation: the simulation records nothing (record(dir) first)"};
+  if (Result<size_t> r = impl_->outputs->write_glb(); !r) return r.failure();
+  return Done{};
+}
+
+Result<FrameStats> Simulation::step(int frames) {
+  if (frames < 0) return Error{"step: the number of frames must be >= 0, got " + std::to_string(frames)};
+  for (int i = 0; i < frames; ++i) {
+    impl_->last = impl_->loop->step();
+    if (impl_->outputs) {
+      if (Result<bool> r = impl_->outputs->add_frame(impl_->world, impl_->last.values(), impl_->loop->contacts()); !r)
+        return r.failure();
+    }
+  }
+  return impl_->last;
+}
+
+int Simulation::frame() const { return impl_->world.frame; }
+double Simulation::time() const { return impl_->world.time; }
+const FrameStats& Simulation::stats() const { return impl_->last; }
+std::uint64_t Simulation::state_hash() const { return oba::state_hash(impl_->world); }
+int Simulation::body_count() const { return static_cast<int>(impl_->world.bodies.size()); }
+
+std::optional<BodyId> Simulation::find_body(std::string_view name) const {
+  for (size_t i = 0; i < impl_->world.bodies.size(); ++i) {
+    if (impl_->world.bodies[i].name == name) return BodyId{static_cast<int>(i)};
+  }
+  return std::nullopt;
+}
+
+std::string Simulation::body_name(BodyId id) const { return impl_->has(id) ? impl_->body(id).name : std::string(); }
+
+Result<BodyKind> Simulation::body_kind(BodyId id) const {
+  if (!impl_->has(id)) return impl_->no_body(id);
+  return impl_->body(id).kind;
+}
+
+Result<double> Simulation::mass(BodyId id) const {
+  if (!impl_->has(id)) return impl_->no_body(id);
+  return impl_->body(id).mass;
+}
+
+Result<BodyState> Simulation::body(BodyId id) const {
+  if (!impl_->has(id)) return impl_->no_body(id);
+  return state_of(impl_->body(id));
+}
+
+std::vector<BodyState> Simulation::bodies() const {
+  std::vector<BodyState> states;
+  states.reserve(impl_->world.bodies.size());
+  for (const Body& b : impl_->world.bodies) states.push_back(state_of(b));
+  return states;
+}
+
+std::vector<ContactPoint> Simulation::contacts() const {
+  std::vector<ContactPoint> points;
+  for (const collision::Contact& c : impl_->loop->contacts()) {
+    points.push_back(ContactPoint{BodyId{c.body_a}, BodyId{c.body_b}, c.point, c.n});
+  }
+  return points;
+}
+
+Status Simulation::set_bodies(std::span<const BodyState> states) {
+  World& world = impl_->world;
+  if (states.size() != world.bodies.size()) {
+    return Error{"set_bodies: " + std::to_string(states.size()) + " states for " +
+                 std::to_string(world.bodies.size()) + " bodies"};
+  }
+  bool moves = false;
+  for (size_t i = 0; i < states.size(); ++i) {
+    const Body& b = world.bodies[i];
+    const BodyState& s = states[i];
+    const BodyState now = state_of(b);
+    const std::string which = "set_bodies: body '" + b.name + "'";
+    if (!finite(s)) return Error{which + ": its state must be finite"};
+    const bool turned = s.orientation.coeffs() != now.orientation.coeffs();
+    // Kept as given (a state read and written back keeps its bits), so it
+    // must already be unit.
+    if (turned && std::abs(s.orientation.squaredNorm() - 1.0) > 1e-6) {
+      return Error{which + ": its orientation is not a unit quaternion"};
+    }
+    const bool differs = s.position != now.position || turned || s.velocity != now.velocity ||
+                         s.angular_velocity != now.angular_velocity;
+    if (!b.is_dynamic() && differs) {
+      return Error{which + " is " + to_string(b.kind) + "; only dynamic bodies can be set"};
+    }
+    moves = moves || s.position != now.position || turned;
+  }
+  const Checkpoint before = capture_checkpoint(world);
+  for (size_t i = 0; i < states.size(); ++i) {
+    Body& b = world.bodies[i];
+    if (!b.is_dynamic()) continue;
+    const BodyState& s = states[i];
+    const BodyState now = state_of(b);
+    // Each field that changed, the pose before the momenta: l = I_world ω
+    // takes the new orientation.
+    if (s.position != now.position) b.x = s.position;
+    if (s.orientation.coeffs() != now.orientation.coeffs()) b.q = s.orientation;
+    if (s.velocity != now.velocity) b.p = b.mass * s.velocity;
+    if (s.angular_velocity != now.angular_velocity) b.l = b.inertia_world() * s.angular_velocity;
+  }
+  if (moves) {
+    if (Status r = impl_->refuse_overlaps("set_bodies", before); !r) return r;
+  }
+  impl_->restart();
+  return Done{};
+}
+
+Status Simulation::set_body(BodyId id, const BodyState& state) {
+  if (!impl_->has(id)) return impl_->no_body(id);
+  std::vector<BodyState> states = bodies();
+  states[static_cast<size_t>(id.index)] = state;
+  return set_bodies(states);
+}
+
+std::string Simulation::checkpoint() { return format_checkpoint(impl_->take_checkpoint()); }
+
+Status Simulation::restore(std::string_view text) {
+  Result<Checkpoint> parsed = parse_checkpoint(text);
+  if (!parsed) return Error{"restore: " + parsed.error()};
+  const Checkpoint& c = parsed.value();
+  World& world = impl_->world;
+  if (c.bodies.size() != world.bodies.size()) {
+    return Error{"restore: the checkpoint has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
+                 std::to_string(world.bodies.size())};
+  }
+  // The files hold every frame once, in order: another frame would repeat or skip some.
+  if (impl_->outputs && c.frame != world.frame) {
+    return Error{"restore: the simulation records into " + impl_->outputs->dir().string() +
+                 ", which cannot go from frame " + std::to_string(world.frame) + " to frame " +
+                 std::to_string(c.frame) + "; only a checkpoint of frame " + std::to_string(world.frame) +
+                 " can be restored"};
+  }
+  const Checkpoint before = capture_checkpoint(world);
+  (void)restore_checkpoint(c, world);
+  if (Status r = impl_->refuse_overlaps("restore", before); !r) return r;
+  impl_->restart();
+  // The constructor recomputed the accelerations; the checkpoint's own go on.
+  (void)restore_checkpoint(c, world);
+  impl_->last = FrameStats{};
+  return Done{};
+}
+
+Status Simulation::save_checkpoint(const std::filesystem::path& file) {
+  if (Result<size_t> r = write_checkpoint(file, impl_->take_checkpoint()); !r) return r.failure();
+  return Done{};
+}
+
+Status Simulation::load_checkpoint(const std::filesystem::path& file) {
+  Result<Checkpoint> c = read_checkpoint(file);
+  if (!c) return c.failure();
+  return restore(format_checkpoint(c.value()));
+}
+
+Status Simulation::reset() { return restore(format_checkpoint(impl_->initial)); }
+
+}  // namespace oba
