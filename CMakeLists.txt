@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(oba VERSION 0.1.0 LANGUAGES CXX)
+project(oba VERSION 0.2.0 LANGUAGES CXX)
 
 # Release unless told otherwise: the simulator is only useful fast.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -63,6 +63,9 @@ if(OBA_SANITIZE)
 endif()
 
 add_subdirectory(src/oba)
+# The library as a program links it: one static liboba.a of every layer, the
+# target oba::oba (cmake/oba_library.cmake).
+include(cmake/oba_library.cmake)
 add_subdirectory(src/cli)
 add_subdirectory(blender)  # the Blender add-on's zip
 
@@ -81,3 +84,8 @@ endif()
 if(oba_python)
   add_subdirectory(python)
 endif()
+
+# `cmake --install` of the library (headers, liboba.a, the CMake package and
+# oba.pc) and `cpack -G DEB` (cmake/oba_package.cmake); after every
+# subdirectory, so that the package holds all of their install rules.
+include(cmake/oba_package.cmake)

@@ -14,3 +14,8 @@ add_custom_command(OUTPUT ${OBA_BLENDER_ZIP}
   DEPENDS ${addon_files}
   COMMENT "Zipping the Blender add-on")
 add_custom_target(blender_addon ALL DEPENDS ${OBA_BLENDER_ZIP})
+
+# Installed beside the viewer and the scenes, for Preferences > Add-ons >
+# Install from PREFIX/share/oba/oba_blender.zip (and in the Debian package).
+include(GNUInstallDirs)
+install(FILES ${OBA_BLENDER_ZIP} DESTINATION ${CMAKE_INSTALL_DATADIR}/oba)

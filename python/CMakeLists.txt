@@ -12,7 +12,7 @@ pybind11_add_module(_oba MODULE NO_EXTRAS
   src/scene.cpp
   src/state.cpp
   src/simulation.cpp)
-target_link_libraries(_oba PRIVATE oba_options oba_sim oba_scene oba_io oba_collision oba_qp)
+target_link_libraries(_oba PRIVATE oba_options oba_api oba_sim oba_scene oba_io oba_collision oba_qp)
 set_target_properties(_oba PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 
 set(python_files __init__.py batch.py)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
+  dpkg-dev file          # cpack -G DEB: dpkg-shlibdeps finds the shared libraries' packages (scripts/package_test.sh)
   libeigen3-dev          # linear algebra
   libqhull-dev           # convex hulls (libqhull_r)
   coinor-libclp-dev      # reference QP backend

@@ -9,7 +9,7 @@ Dask cluster. docs/python.md has the guide and the reference.
 
 import os
 
-from ._oba import STATS_COLUMNS, OutputError, Scene, SceneError, SceneWarning, Simulation, State
+from ._oba import STATS_COLUMNS, OutputError, Scene, SceneError, SceneWarning, Simulation, State, __version__
 
 __all__ = [
     "STATS_COLUMNS",

@@ -3,12 +3,15 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
+#include "oba/api/version.h"
 #include "oba/sim/frame_stats.h"
 
 namespace py = pybind11;
 
 PYBIND11_MODULE(_oba, m) {
   m.doc() = "oba's C++ core: scenes, simulations, state and outputs (see the oba package)";
+  // The library's version, "MAJOR.MINOR.PATCH" (oba --version's).
+  m.attr("__version__") = oba::version();
   py::register_exception<oba::python::SceneError>(m, "SceneError", PyExc_ValueError);
   py::register_exception<oba::python::OutputError>(m, "OutputError", PyExc_OSError);
   py::list columns;

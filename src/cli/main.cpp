@@ -3,11 +3,13 @@
 
 #include "command_line.h"
 #include "commands.h"
+#include "oba/api/version.h"
 
 int main(int argc, char** argv) {
   // Named, so that usage lines say `oba` rather than the path it was run by.
   CLI::App app{"oba: optimization-based animation of rigid bodies (Milenkovic and Schmidl, SIGGRAPH 2001)", "oba"};
-  app.set_version_flag("--version", "oba 0.1.0");
+  // The version and commit of the library linked in (oba/api/version.h).
+  app.set_version_flag("--version", std::string("oba ") + oba::version() + " (commit " + oba::git_commit() + ")");
   app.require_subcommand(1);
   int exit_code = oba::cli::kExitOk;
   oba::cli::add_run_command(app, exit_code);

@@ -2,8 +2,9 @@
 # as a user meets it (messages, exit codes, --json, docs/cli.md).
 oba_add_test(cli_tests
   SOURCES resume_test.cpp command_line_test.cpp scene_warnings_test.cpp first_scene_test.cpp state_hash_test.cpp
-  LIBS oba_io nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_tests PRIVATE OBA_EXE="$<TARGET_FILE:oba>")
+          version_test.cpp
+  LIBS oba_io oba_api nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_tests PRIVATE OBA_EXE="$<TARGET_FILE:oba>" OBA_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_tests oba)
 
 # `cmake --install` into a temporary prefix, and the installed oba run from it.
