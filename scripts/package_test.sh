@@ -6,7 +6,8 @@
 #   1. `cmake --install` into a temporary prefix, which is then moved: the
 #      installed tree must work wherever it is (relocatable);
 #   2. <oba/oba.h> compiles against the installed headers alone (and Eigen's)
-#      with -Wall -Wextra -Werror -std=c++20, and every installed header is one
+#      with -Wall -Wextra -Werror -std=c++20, so does each of them on its own,
+#      and every installed header is one
 #      that it includes;
 #   3. examples/embed, built by CMake with find_package(oba), prints the final
 #      poses of `oba run examples/embed/pile.json` bit for bit, writes the same
@@ -136,6 +137,15 @@ if grep -v "^$prefix/include/oba/" "$tmp/used"; then fail "oba/oba.h read the he
 unused=$(comm -23 "$tmp/installed_headers" "$tmp/used")
 [ -z "$unused" ] || fail "installed headers that oba/oba.h does not include: $unused"
 ok "oba/oba.h compiles; it reads all $(wc -l < "$tmp/installed_headers") installed headers and no others of oba"
+
+check "each installed header on its own, -Wall -Wextra -Wpedantic -Werror -std=c++20"
+while read -r header; do
+  echo "#include <${header#"$prefix/include/"}>" > "$tmp/alone.cpp"
+  # shellcheck disable=SC2046  # pkg-config's flags are words
+  g++ -std=c++20 -Wall -Wextra -Wpedantic -Werror -I"$prefix/include" $(pkg-config --cflags eigen3) \
+    -fsyntax-only "$tmp/alone.cpp" 2> "$tmp/alone.log" || { cat "$tmp/alone.log" >&2; fail "${header#"$prefix/"} does not compile on its own"; }
+done < "$tmp/installed_headers"
+ok "all $(wc -l < "$tmp/installed_headers") headers compile on their own"
 
 check "examples/embed with find_package(oba) against the moved prefix"
 build_example cmake "$prefix"

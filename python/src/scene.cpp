@@ -9,6 +9,7 @@
 
 #include "bindings.h"
 #include "oba/scene/diagnostics.h"
+#include "oba/api/scene_impl.h"
 #include "oba/scene/scene_loader.h"
 
 namespace py = pybind11;
@@ -73,7 +74,7 @@ PyObject* scene_warning_category = nullptr;
 // Issues the scene's warnings as Python warnings (oba.SceneWarning), named
 // as the command names them: "stack.json:/shapes/1/file: ...".
 void warn(const Scene& s) {
-  for (const SceneWarning& w : s.warnings) {
+  for (const Diagnostic& w : s.scene.warnings()) {
     const std::string message = s.display_name + ":" + w.pointer + ": " + w.message;
     if (PyErr_WarnEx(scene_warning_category, message.c_str(), 1) != 0) throw py::error_already_set();
   }
@@ -82,11 +83,9 @@ void warn(const Scene& s) {
 }  // namespace
 
 Scene Scene::from_text(std::string text, const std::filesystem::path& base_dir, std::string display_name) {
-  Result<LoadedScene> loaded = read_scene_text(text, base_dir, display_name);
+  Result<oba::Scene> loaded = oba::Scene::parse(text, base_dir, display_name);
   if (!loaded.ok()) throw SceneError(loaded.error());
-  LoadedScene& l = loaded.value();
-  return Scene{std::move(l.world), std::move(text), std::filesystem::absolute(base_dir), std::move(display_name),
-               std::move(l.warnings)};
+  return Scene{std::move(loaded).value(), std::move(text), std::filesystem::absolute(base_dir), std::move(display_name)};
 }
 
 Scene Scene::from_file(const std::filesystem::path& path) {
@@ -94,15 +93,9 @@ Scene Scene::from_file(const std::filesystem::path& path) {
   // such file, ...), which gives the text too: the file is read once.
   SceneCheck check = check_scene_file(path);
   if (!check.world) throw SceneError(check.message);
-  return Scene{std::move(*check.world), std::move(check.text), std::filesystem::absolute(path).parent_path(),
-               path.string(), std::move(check.warnings)};
-}
-
-std::vector<std::string> body_names(const World& world) {
-  std::vector<std::string> names;
-  names.reserve(world.bodies.size());
-  for (const Body& b : world.bodies) names.push_back(b.name);
-  return names;
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+  oba::Scene scene = oba::Scene::Impl::from_loaded(LoadedScene{std::move(*check.world), std::move(check.warnings)}, dir);
+  return Scene{std::move(scene), std::move(check.text), dir, path.string()};
 }
 
 void bind_scene(py::module_& m) {
@@ -158,22 +151,23 @@ kept in ``warnings`` and issued as ``oba.SceneWarning`` on loading.
           "Loads a scene from a dict in the JSON scene format (as json.load would give it; NumPy arrays "
           "and numbers are taken as lists and numbers).")
       .def_property_readonly(
-          "name", [](const Scene& s) { return s.world.name; }, "The scene's name.")
+          "name", [](const Scene& s) { return s.scene.name(); }, "The scene's name.")
       .def_property_readonly(
           "source", [](const Scene& s) { return s.display_name; },
           "The file it was loaded from, or the name given to from_dict/from_json.")
       .def_property_readonly(
-          "frames", [](const Scene& s) { return s.world.settings.frames; }, "The number of frames the scene asks for.")
+          "frames", [](const Scene& s) { return s.scene.settings().frames; },
+          "The number of frames the scene asks for.")
       .def_property_readonly(
-          "frame_time", [](const Scene& s) { return s.world.settings.frame_time; }, "Seconds per frame.")
+          "frame_time", [](const Scene& s) { return s.scene.settings().frame_time; }, "Seconds per frame.")
       .def_property_readonly(
-          "body_names", [](const Scene& s) { return body_names(s.world); },
+          "body_names", [](const Scene& s) { return body_names(s.scene); },
           "The bodies' names, in the order of every state array.")
       .def_property_readonly(
           "warnings",
           [](const Scene& s) {
             py::list list;
-            for (const SceneWarning& w : s.warnings) list.append(py::make_tuple(w.pointer, w.message));
+            for (const Diagnostic& w : s.scene.warnings()) list.append(py::make_tuple(w.pointer, w.message));
             return list;
           },
           "The loader's warnings about the scene, as (JSON pointer, message) pairs; each was also issued "
@@ -182,8 +176,8 @@ kept in ``warnings`` and issued as ``oba.SceneWarning`` on loading.
           "json", [](const Scene& s) { return s.text; }, "The scene's JSON text.")
       .def("__repr__",
            [](const Scene& s) {
-             return "<oba.Scene '" + s.world.name + "' from " + s.display_name + ": " +
-                    std::to_string(s.world.bodies.size()) + " bodies>";
+             return "<oba.Scene '" + s.scene.name() + "' from " + s.display_name + ": " +
+                    std::to_string(s.scene.body_count()) + " bodies>";
            })
       .def(py::pickle([](const Scene& s) { return py::make_tuple(s.text, s.base_dir, s.display_name); },
                       [](const py::tuple& t) {

@@ -10,17 +10,15 @@
 #include <string>
 #include <vector>
 
-#include "oba/scene/scene_warning.h"
-#include "oba/world/world.h"
+#include "oba/api/scene.h"
 
 namespace oba::python {
 
 struct Scene {
-  World world;
-  std::string text;                     // the scene's JSON
-  std::filesystem::path base_dir;       // where relative mesh paths are resolved (absolute)
-  std::string display_name;             // the name messages give the scene
-  std::vector<SceneWarning> warnings;   // the loader's, in the order found
+  oba::Scene scene;                // the loaded scene of the C++ API (api/scene.h)
+  std::string text;                // the scene's JSON
+  std::filesystem::path base_dir;  // where relative mesh paths are resolved (absolute)
+  std::string display_name;        // the name messages give the scene
 
   // Both throw SceneError with the loader's message.
   static Scene from_text(std::string text, const std::filesystem::path& base_dir, std::string display_name);
@@ -28,6 +26,12 @@ struct Scene {
 };
 
 // The bodies' names, in the order of every state array.
-std::vector<std::string> body_names(const World& world);
+template <typename SceneOrSimulation>
+std::vector<std::string> body_names(const SceneOrSimulation& s) {
+  std::vector<std::string> names;
+  names.reserve(static_cast<size_t>(s.body_count()));
+  for (int i = 0; i < s.body_count(); ++i) names.push_back(s.body_name(BodyId{i}));
+  return names;
+}
 
 }  // namespace oba::python

@@ -1,13 +1,13 @@
-// oba.Simulation: one run of a scene, stepped from Python, its state read and
-// written as NumPy arrays, its outputs written by the same RunOutputs as
-// `oba run`'s, in the same order (outputs opened on the loaded world, then the
-// simulation built on it), so that the files are the command's bytes.
+// oba.Simulation: the C++ API's oba::Simulation (api/simulation.h) stepped
+// from Python, its state read and written as NumPy arrays and checked by the
+// API, its outputs written by the API's recording, which is `oba run`'s, so
+// that the files are the command's bytes.
 //
 // Writes to the state restart the frame loop on the new state, as a
 // simulation started from it would (accelerations from its contacts, no warm
 // start), so what follows a write depends on the state alone. Writing a full
 // State goes on as `oba run --resume` from that checkpoint.
-#include "oba/sim/frame_loop.h"
+#include "oba/api/simulation.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -15,7 +15,6 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <array>
-#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -23,11 +22,7 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "oba/collision/close_pairs.h"
 #include "oba/io/checkpoint.h"
-#include "oba/io/run_outputs.h"
-#include "oba/sim/frame_stats.h"
-#include "oba/world/state_hash.h"
 #include "scene.h"
 
 namespace py = pybind11;
@@ -49,24 +44,23 @@ py::dict stats_dict(const StatsRow& row) {
 int frame_of(const StatsRow& row) { return static_cast<int>(row[0]); }
 static_assert(FrameStats::kColumns[0] == "frame");
 
+// The error of an API call as Python's: ValueError, the message after `what`.
+void check(const Status& status, const std::string& what) {
+  if (!status.ok()) throw py::value_error(what + ": " + status.error());
+}
+
 class PySimulation {
  public:
-  PySimulation(const Scene& scene, std::optional<std::filesystem::path> out, bool contacts) : world_(scene.world) {
+  PySimulation(const Scene& scene, std::optional<std::filesystem::path> out, bool contacts)
+      : sim_(created(scene)), initial_(sim_.checkpoint()), settings_(scene.scene.settings()) {
     if (out) {
-      auto created = RunOutputs::create(*out, world_, FrameStats::kColumns, contacts);
-      if (!created.ok()) throw OutputError(created.error());
-      outputs_.emplace(std::move(created).value());
+      if (Status r = sim_.record(*out, contacts); !r.ok()) throw OutputError(r.error());
+      out_ = *out;
+      files_ = sim_.recorded_files();
     }
-    sim_ = std::make_unique<FrameLoop>(world_);
-    initial_ = capture_checkpoint(world_);
   }
   PySimulation(const PySimulation&) = delete;
   PySimulation& operator=(const PySimulation&) = delete;
-
-  // A simulation dropped without close() still leaves its animation.
-  ~PySimulation() {
-    if (outputs_ && !closed_) (void)outputs_->write_glb();
-  }
 
   // Steps n frames with the GIL released; between frames it takes the GIL
   // back to let Python handle signals, so Ctrl-C raises KeyboardInterrupt
@@ -91,7 +85,7 @@ class PySimulation {
 
   // The statistics of the frame the simulation is at, when it stepped to it.
   py::object last_stats() const {
-    if (history_.empty() || frame_of(history_.back()) != world_.frame) return py::none();
+    if (history_.empty() || frame_of(history_.back()) != sim_.frame()) return py::none();
     return stats_dict(history_.back());
   }
 
@@ -109,145 +103,127 @@ class PySimulation {
 
   py::dict contacts() const {
     check_idle();
-    const std::vector<collision::Contact>& cs = sim_->contacts();
+    const std::vector<ContactPoint> cs = sim_.contacts();
     py::array_t<int> bodies({cs.size(), size_t{2}});
     auto b = bodies.mutable_unchecked<2>();
     for (size_t i = 0; i < cs.size(); ++i) {
-      b(static_cast<py::ssize_t>(i), 0) = cs[i].body_a;
-      b(static_cast<py::ssize_t>(i), 1) = cs[i].body_b;
+      b(static_cast<py::ssize_t>(i), 0) = cs[i].a.index;
+      b(static_cast<py::ssize_t>(i), 1) = cs[i].b.index;
     }
     py::dict d;
     d["points"] = make_rows(cs.size(), 3, [&](size_t i, double* r) { put_row(cs[i].point, r); });
-    d["normals"] = make_rows(cs.size(), 3, [&](size_t i, double* r) { put_row(cs[i].n, r); });
+    d["normals"] = make_rows(cs.size(), 3, [&](size_t i, double* r) { put_row(cs[i].normal, r); });
     d["bodies"] = bodies;
     return d;
   }
 
   py::array_t<double> positions() const {
-    return body_rows(3, [](const Body& b, double* r) { put_row(b.x, r); });
+    return body_rows(3, [](const BodyState& b, double* r) { put_row(b.position, r); });
   }
   py::array_t<double> orientations() const {
-    return body_rows(4,
-                     [](const Body& b, double* r) { r[0] = b.q.w(), r[1] = b.q.x(), r[2] = b.q.y(), r[3] = b.q.z(); });
+    return body_rows(4, [](const BodyState& b, double* r) {
+      r[0] = b.orientation.w(), r[1] = b.orientation.x(), r[2] = b.orientation.y(), r[3] = b.orientation.z();
+    });
   }
   py::array_t<double> velocities() const {
-    return body_rows(3, [](const Body& b, double* r) { put_row(b.velocity(), r); });
+    return body_rows(3, [](const BodyState& b, double* r) { put_row(b.velocity, r); });
   }
   py::array_t<double> angular_velocities() const {
-    return body_rows(3, [](const Body& b, double* r) { put_row(b.angular_velocity(), r); });
+    return body_rows(3, [](const BodyState& b, double* r) { put_row(b.angular_velocity, r); });
   }
 
   void set_positions(const py::handle& a) {
-    write_rows(
-        a, 3, "positions", true, [](const Body& b, const double* r) { return b.x != row_vec3(r); },
-        [](Body& b, const double* r) { b.x = row_vec3(r); });
+    write_rows(a, 3, "positions", [](BodyState& b, const double* r) { b.position = row_vec3(r); });
   }
   void set_orientations(const py::handle& a) {
-    write_rows(
-        a, 4, "orientations", true,
-        [](const Body& b, const double* r) { return b.q.coeffs() != Quat(r[0], r[1], r[2], r[3]).coeffs(); },
-        [](Body& b, const double* r) { b.q = Quat(r[0], r[1], r[2], r[3]); },
-        [](const double* r) {
-          // Kept as given (a read and written back orientation keeps its
-          // bits), so it must already be unit.
-          const double n2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3];
-          return std::abs(n2 - 1.0) <= 1e-6;
-        });
+    write_rows(a, 4, "orientations", [](BodyState& b, const double* r) { b.orientation = Quat(r[0], r[1], r[2], r[3]); });
   }
   void set_velocities(const py::handle& a) {
-    write_rows(
-        a, 3, "velocities", false, [](const Body& b, const double* r) { return b.velocity() != row_vec3(r); },
-        [](Body& b, const double* r) { b.p = b.mass * row_vec3(r); });
+    write_rows(a, 3, "velocities", [](BodyState& b, const double* r) { b.velocity = row_vec3(r); });
   }
   void set_angular_velocities(const py::handle& a) {
-    write_rows(
-        a, 3, "angular_velocities", false,
-        [](const Body& b, const double* r) { return b.angular_velocity() != row_vec3(r); },
-        [](Body& b, const double* r) { b.l = b.inertia_world() * row_vec3(r); });
+    write_rows(a, 3, "angular_velocities", [](BodyState& b, const double* r) { b.angular_velocity = row_vec3(r); });
   }
 
-  Checkpoint state() const {
+  // The state, as the API's checkpoint: taking it drops the warm starts
+  // between frames, so that this run and every run set to the state go on
+  // alike (api/simulation.h).
+  Checkpoint state() {
     check_idle();
-    Checkpoint c = capture_checkpoint(world_);
-    c.scene = world_.name;
-    return c;
+    Result<Checkpoint> c = parse_checkpoint(sim_.checkpoint());
+    if (!c.ok()) throw py::value_error("state: " + c.error());
+    return std::move(c).value();
   }
 
   void set_state(const Checkpoint& c) {
     Busy busy(*this);
-    if (c.bodies.size() != world_.bodies.size()) {
-      throw py::value_error("state: it has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
-                            std::to_string(world_.bodies.size()));
-    }
-    // The files hold every frame once, in order: another frame would repeat
-    // or skip some.
-    if (outputs_ && c.frame != world_.frame) {
-      throw py::value_error("state: the simulation records into " + outputs_->dir().string() +
-                            ", which cannot go from frame " + std::to_string(world_.frame) + " to frame " +
-                            std::to_string(c.frame) + "; only a state of frame " + std::to_string(world_.frame) +
-                            " can be set");
-    }
-    const Checkpoint before = capture_checkpoint(world_);
-    (void)restore_checkpoint(c, world_);
-    refuse_overlaps("state", before);
-    restart();
-    // The constructor recomputed the accelerations; the state's own go on.
-    (void)restore_checkpoint(c, world_);
+    check(sim_.restore(format_checkpoint(c)), "state");
     // The frames after the state's are no longer this run's.
     while (!history_.empty() && frame_of(history_.back()) > c.frame) history_.pop_back();
   }
 
-  void reset() { set_state(initial_); }
+  void reset() {
+    Busy busy(*this);
+    check(sim_.restore(initial_), "reset");
+    history_.clear();
+  }
 
   int body_index(const std::string& name) const {
-    for (size_t i = 0; i < world_.bodies.size(); ++i) {
-      if (world_.bodies[i].name == name) return static_cast<int>(i);
-    }
+    if (const std::optional<BodyId> id = sim_.find_body(name)) return id->index;
     throw py::key_error("no body named '" + name + "'");
   }
-  std::vector<std::string> body_names() const { return python::body_names(world_); }
+  std::vector<std::string> body_names() const { return python::body_names(sim_); }
   std::vector<std::string> body_kinds() const {
     std::vector<std::string> kinds;
-    for (const Body& b : world_.bodies) kinds.emplace_back(to_string(b.kind));
+    for (int i = 0; i < sim_.body_count(); ++i) kinds.emplace_back(to_string(sim_.body_kind(BodyId{i}).value()));
     return kinds;
   }
   py::array_t<double> masses() const {
-    py::array_t<double> m(static_cast<py::ssize_t>(world_.bodies.size()));
+    py::array_t<double> m(sim_.body_count());
     auto v = m.mutable_unchecked<1>();
-    for (size_t i = 0; i < world_.bodies.size(); ++i) v(static_cast<py::ssize_t>(i)) = world_.bodies[i].mass;
+    for (int i = 0; i < sim_.body_count(); ++i) v(i) = sim_.mass(BodyId{i}).value();
     return m;
   }
 
-  const World& world() const {
+  std::uint64_t state_hash() const {
     check_idle();
-    return world_;
+    return sim_.state_hash();
   }
+  int frame_count() const { return sim_.frame(); }
+  double time() const { return sim_.time(); }
+  const SimulationSettings& settings() const { return settings_; }
 
   py::object out() const {
-    if (!outputs_) return py::none();
-    return py::cast(outputs_->dir());
+    if (!out_) return py::none();
+    return py::cast(*out_);
   }
   py::dict files() const {
     py::dict d;
-    if (!outputs_) return d;
-    for (const std::string& name : outputs_->file_names()) d[py::str(name)] = py::cast(outputs_->dir() / name);
+    for (const std::filesystem::path& f : files_) d[py::str(f.filename().string())] = py::cast(f);
     return d;
   }
   void write_glb() const {
     check_idle();  // the frame under way adds to the animation
-    if (!outputs_) throw py::value_error("write_glb: the simulation has no output folder (Simulation(scene, out=...))");
-    if (auto r = outputs_->write_glb(); !r.ok()) throw OutputError(r.error());
+    if (!out_) throw py::value_error("write_glb: the simulation has no output folder (Simulation(scene, out=...))");
+    if (closed_) return;  // close() wrote it
+    if (Status r = sim_.write_animation(); !r.ok()) throw OutputError(r.error());
   }
   py::dict close() {
     check_idle();  // the frame under way reads closed_ without the GIL
-    if (outputs_ && !closed_) {
-      write_glb();
+    if (out_ && !closed_) {
+      if (Status r = sim_.stop_recording(); !r.ok()) throw OutputError(r.error());
       closed_ = true;
     }
     return files();
   }
 
  private:
+  static Simulation created(const Scene& scene) {
+    Result<Simulation> sim = Simulation::create(scene.scene);
+    if (!sim.ok()) throw SceneError(sim.error());
+    return std::move(sim).value();
+  }
+
   // Refuses calls from another thread while step() runs without the GIL:
   // the frame changes what they would read or write.
   void check_idle() const {
@@ -265,70 +241,35 @@ class PySimulation {
   template <typename Get>
   py::array_t<double> body_rows(size_t cols, Get get) const {
     check_idle();
-    return make_rows(world_.bodies.size(), cols, [&](size_t i, double* r) { get(world_.bodies[i], r); });
+    const std::vector<BodyState> states = sim_.bodies();
+    return make_rows(states.size(), cols, [&](size_t i, double* r) { get(states[i], r); });
   }
 
   void frame() {
     if (closed_) throw OutputError("the simulation was closed: its outputs are complete");
-    const FrameStats s = sim_->step();
-    history_.push_back(s.values());
-    if (outputs_) {
-      if (auto r = outputs_->add_frame(world_, history_.back(), sim_->contacts()); !r.ok())
-        throw OutputError(r.error());
-    }
+    Result<FrameStats> s = sim_.step(1);
+    if (!s.ok()) throw OutputError(s.error());
+    history_.push_back(s.value().values());
   }
 
-  void restart() { sim_ = std::make_unique<FrameLoop>(world_); }
-
-  // After a write that moved bodies: the library's check of a scene's start
-  // (collision::find_overlaps at the contact tolerance, as the loader's); on
-  // an overlap, puts `before` back and raises naming the two bodies.
-  void refuse_overlaps(const std::string& what, const Checkpoint& before) {
-    const std::vector<collision::Overlap> overlaps =
-        collision::find_overlaps(world_, world_.settings.solver.contact_tolerance);
-    if (overlaps.empty()) return;
-    const collision::Overlap& o = overlaps.front();
-    const std::string message = what + ": body '" + world_.bodies[static_cast<size_t>(o.body_a)].name +
-                                "' would overlap body '" + world_.bodies[static_cast<size_t>(o.body_b)].name + "' by " +
-                                py::str("{:.3g}").format(o.depth).cast<std::string>() + " m (" +
-                                std::to_string(overlaps.size()) + " overlapping pair" +
-                                (overlaps.size() == 1 ? "" : "s") + "); the state is unchanged";
-    (void)restore_checkpoint(before, world_);
-    throw py::value_error(message);
-  }
-
-  // Writes one row per body from `a`; static and animated bodies must keep
-  // their values (they are not the simulation's to move).
-  template <typename Differs, typename Set, typename Valid = std::nullptr_t>
-  void write_rows(const py::handle& a, size_t cols, const std::string& what, bool moves, Differs differs, Set set,
-                  Valid valid = nullptr) {
+  // Writes one row per body from `a` into the bodies' states, checked by the
+  // API (api/simulation.h: static and animated bodies keep their values,
+  // orientations unit, no overlap; refused, nothing changes).
+  template <typename Set>
+  void write_rows(const py::handle& a, size_t cols, const std::string& what, Set set) {
     Busy busy(*this);
-    auto arr = checked_rows(a, world_.bodies.size(), cols, what);
+    std::vector<BodyState> states = sim_.bodies();
+    auto arr = checked_rows(a, states.size(), cols, what);
     const double* d = arr.data();
-    for (size_t i = 0; i < world_.bodies.size(); ++i) {
-      const Body& b = world_.bodies[i];
-      if constexpr (!std::is_same_v<Valid, std::nullptr_t>) {
-        if (!valid(d + i * cols))
-          throw py::value_error(what + ": row " + std::to_string(i) + " (body '" + b.name +
-                                "') is not a unit quaternion");
-      }
-      if (!b.is_dynamic() && differs(b, d + i * cols)) {
-        throw py::value_error(what + ": body '" + b.name + "' is " + to_string(b.kind) +
-                              "; only dynamic bodies can be set");
-      }
-    }
-    const Checkpoint before = capture_checkpoint(world_);
-    for (size_t i = 0; i < world_.bodies.size(); ++i) {
-      if (world_.bodies[i].is_dynamic()) set(world_.bodies[i], d + i * cols);
-    }
-    if (moves) refuse_overlaps(what, before);
-    restart();
+    for (size_t i = 0; i < states.size(); ++i) set(states[i], d + i * cols);
+    check(sim_.set_bodies(states), what);
   }
 
-  World world_;
-  std::optional<RunOutputs> outputs_;
-  std::unique_ptr<FrameLoop> sim_;
-  Checkpoint initial_;
+  Simulation sim_;
+  std::string initial_;  // the checkpoint of the start, for reset()
+  SimulationSettings settings_;
+  std::optional<std::filesystem::path> out_;
+  std::vector<std::filesystem::path> files_;
   std::vector<StatsRow> history_;
   bool closed_ = false;
   bool busy_ = false;
@@ -391,18 +332,18 @@ second) and ``bodies`` (k, 2, body indices).
                              "'dynamic', 'static' or 'animated' for each body.")
       .def_property_readonly("masses", &PySimulation::masses, "(n,) masses, kg (0 for static and animated bodies).")
       .def(
-          "state_hash", [](const PySimulation& s) { return oba::state_hash(s.world()); },
+          "state_hash", &PySimulation::state_hash,
           "The state hash of the current state: stats.csv's state_hash after a frame, `oba run --hash` after the "
           "last (docs/outputs.md#the-state-hash).")
       .def("body_index", &PySimulation::body_index, py::arg("name"), "The index of the body called `name` (KeyError).")
       .def_property_readonly(
-          "frame", [](const PySimulation& s) { return s.world().frame; }, "Frames completed.")
+          "frame", &PySimulation::frame_count, "Frames completed.")
       .def_property_readonly(
-          "time", [](const PySimulation& s) { return s.world().time; }, "Simulated seconds.")
+          "time", &PySimulation::time, "Simulated seconds.")
       .def_property_readonly(
-          "scene_frames", [](const PySimulation& s) { return s.world().settings.frames; },
+          "scene_frames", [](const PySimulation& s) { return s.settings().frames; },
           "The number of frames the scene asks for.")
-      .def_property_readonly("frame_time", [](const PySimulation& s) { return s.world().settings.frame_time; })
+      .def_property_readonly("frame_time", [](const PySimulation& s) { return s.settings().frame_time; })
       .def_property_readonly("out", &PySimulation::out, "The output folder, or None.")
       .def_property_readonly("files", &PySimulation::files, "The output files: a dict of file name to path.")
       .def("write_glb", &PySimulation::write_glb, "Writes animation.glb with every frame so far (atomically).")

@@ -74,9 +74,9 @@ def test_reset_and_state_reproduce_a_run_bit_for_bit():
     sim.state = restored
     assert np.array_equal(run(5), again)
     assert np.array_equal(restored.positions, mid.positions)
-    # The run that went on kept its warm starts (a restore drops them, as a
-    # resume does): the same frames to the stages' tolerance, not bit for bit.
-    assert np.abs(again - after).max() < 1e-9
+    # Reading the state dropped the warm starts, as a checkpoint of `oba run`
+    # does, so the run that went on and the restored ones agree bit for bit.
+    assert np.array_equal(again, after)
 
 
 def test_write_that_makes_bodies_overlap_is_refused():
@@ -227,7 +227,7 @@ def test_with_outputs_only_a_state_of_the_current_frame_is_set(tmp_path):
     sim.step(5)
     later = oba.Simulation(stack())
     later.step(8)
-    with pytest.raises(ValueError, match=r"cannot go from frame 5 to frame 8; only a state of frame 5 can be set"):
+    with pytest.raises(ValueError, match=r"^state: .* cannot go from frame 5 to frame 8; only the state of frame 5 can be restored$"):
         sim.state = later.state
     with pytest.raises(ValueError, match="from frame 5 to frame 0"):
         sim.reset()

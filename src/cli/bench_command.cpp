@@ -197,7 +197,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   const int frames_override = opt.frames;
   const bool quiet = opt.quiet;
   const std::filesystem::path path = scene_path(scene);
-  Result<World> loaded = load_command_scene(path.string());
+  Result<World> loaded = load_command_world(path.string());
   if (!loaded.ok()) return Error{loaded.error()};
   World world = std::move(loaded).value();
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;

@@ -27,7 +27,7 @@ struct ContactsOptions {
 };
 
 int contacts(const ContactsOptions& opt) {
-  Result<World> loaded = load_command_scene(opt.scene);
+  Result<World> loaded = load_command_world(opt.scene);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;

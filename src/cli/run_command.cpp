@@ -1,6 +1,7 @@
 // oba run SCENE: simulates a scene and writes the animation (.glb), the
-// trajectory and the per-frame statistics into the output folder, through
-// RunOutputs (src/oba/io/run_outputs.h), as the Python module does.
+// trajectory and the per-frame statistics into the output folder: a user of
+// the C++ API (oba::Scene, oba::Simulation and its recording,
+// docs/library.md), as the Python module is.
 //
 // With --checkpoint-every N it also writes the full state every N frames
 // (checkpoint.txt, src/oba/io/checkpoint.h); `oba run --resume DIR` rebuilds
@@ -21,11 +22,9 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "oba/api/simulation_impl.h"
 #include "oba/io/checkpoint.h"
-#include "oba/io/run_outputs.h"
 #include "oba/sim/qp_log.h"
-#include "oba/sim/frame_loop.h"
-#include "oba/world/state_hash.h"
 #include "option_checks.h"
 #include "progress.h"
 #include "scene_file.h"
@@ -87,38 +86,32 @@ int run(const RunOptions& opt) {
                           : std::filesystem::path(opt.out);
   }
 
-  Result<World> loaded = load_command_scene(scene);
+  Result<oba::Scene> loaded = load_command_scene(scene);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error().c_str());
     return kExitBadInput;
   }
-  World world = std::move(loaded).value();
-  if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
-  if (opt.v_min) world.settings.solver.hybrid_min_velocity = *opt.v_min;
-  if (opt.threads) world.settings.solver.threads = *opt.threads;
+  oba::Scene& run_scene = loaded.value();
+  SimulationSettings settings = run_scene.settings();
+  if (opt.c_max) settings.solver.hybrid_max_collisions = *opt.c_max;
+  if (opt.v_min) settings.solver.hybrid_min_velocity = *opt.v_min;
+  if (opt.threads) settings.solver.threads = *opt.threads;
+  if (Status r = run_scene.set_settings(settings); !r.ok()) return fail(r.error(), kExitUsage);
   // A resumed run writes contacts.csv as the run it continues did.
   const bool contacts = checkpoint ? checkpoint->contacts : opt.contacts;
-  const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : world.settings.frames;
+  const int frames = opt.frames >= 0 ? opt.frames : checkpoint ? checkpoint->frames_total : settings.frames;
 
-  std::optional<RunOutputs> outputs;
+  Result<Simulation> created = Simulation::create(run_scene);
+  if (!created.ok()) return fail(created.error(), kExitBadInput);
+  Simulation& sim = created.value();
   if (checkpoint) {
-    auto resumed = RunOutputs::resume(out, *checkpoint, world, FrameStats::kColumns);
-    if (!resumed.ok()) return fail("resume " + out.string(), resumed.error(), kExitBadInput);
-    outputs.emplace(std::move(resumed).value());
-  } else {
-    auto created = RunOutputs::create(out, world, FrameStats::kColumns, contacts);
-    if (!created.ok()) return fail(created.error(), kExitFailure);
-    outputs.emplace(std::move(created).value());
-  }
-
-  FrameLoop sim(world);
-  // After the constructor, whose starting accelerations the checkpoint replaces.
-  if (checkpoint) {
-    if (auto r = restore_checkpoint(*checkpoint, world); !r.ok()) return fail("resume", r.error(), kExitBadInput);
-    sim.reset_caches();  // as the checkpointing run did after writing it
+    if (Status r = sim.resume_recording(out, format_checkpoint(*checkpoint)); !r.ok())
+      return fail("resume " + out.string(), r.error(), kExitBadInput);
+  } else if (Status r = sim.record(out, contacts); !r.ok()) {
+    return fail(r.error(), kExitFailure);
   }
   auto write_glb = [&]() -> bool {
-    auto r = outputs->write_glb();
+    const Status r = sim.write_animation();
     if (!r.ok()) fail(r.error(), kExitFailure);
     return r.ok();
   };
@@ -130,39 +123,43 @@ int run(const RunOptions& opt) {
     std::filesystem::create_directories(opt.dump_qp, ec);
     if (ec) return fail(opt.dump_qp, ec.message(), kExitFailure);
     qp_log.dump_dir = opt.dump_qp;
-    sim.set_qp_log(&qp_log);
+    // The frame loop inside the API's simulation (api/simulation_impl.h).
+    Simulation::Impl::of(sim).loop->set_qp_log(&qp_log);
   }
 
   install_interrupt_handler();
   Progress progress(frames, opt.progress_every, opt.quiet);
-  int done = world.frame;
+  int done = sim.frame();
   while (done < frames && !interrupt_requested()) {
-    const FrameStats s = sim.step();
+    if (Result<FrameStats> r = sim.step(); !r.ok()) return fail(r.error(), kExitFailure);
     ++done;
-    if (auto r = outputs->add_frame(world, s.values(), sim.contacts()); !r.ok()) return fail(r.error(), kExitFailure);
     qp_log.records.clear();  // only the dump is kept
     // Rewrite the animation now and then, so that even a killed run leaves
     // a valid .glb of its earlier frames (each write is atomic).
     if (opt.glb_every > 0 && done % opt.glb_every == 0 && done < frames && !write_glb()) return kExitFailure;
     // The checkpoint comes after this frame's rows are flushed, so the
-    // outputs always reach at least its frame.
+    // outputs always reach at least its frame; taking it drops the warm
+    // starts, as the resumed run starts without them.
     if (checkpoint_every > 0 && done % checkpoint_every == 0 && done < frames) {
-      Checkpoint cp = capture_checkpoint(world);
-      cp.scene = scene_abs;
-      cp.frames_total = frames;
-      cp.checkpoint_every = checkpoint_every;
-      cp.contacts = contacts;
-      if (auto r = write_checkpoint(out / kCheckpointFile, cp); !r.ok()) return fail("checkpoint", r.error(), kExitFailure);
-      sim.reset_caches();
+      Result<Checkpoint> cp = parse_checkpoint(sim.checkpoint());
+      if (!cp.ok()) return fail("checkpoint", cp.error(), kExitFailure);
+      cp.value().scene = scene_abs;
+      cp.value().frames_total = frames;
+      cp.value().checkpoint_every = checkpoint_every;
+      cp.value().contacts = contacts;
+      if (auto r = write_checkpoint(out / kCheckpointFile, cp.value()); !r.ok())
+        return fail("checkpoint", r.error(), kExitFailure);
     }
     progress.update(done);
   }
   progress.finish(done);
   if (!write_glb()) return kExitFailure;
-  if (opt.hash) std::printf("%" PRIu64 "\n", state_hash(world));
+  if (opt.hash) std::printf("%" PRIu64 "\n", sim.state_hash());
   if (!opt.quiet) {
     std::string files;
-    for (const std::string& name : outputs->file_names()) files += (files.empty() ? "" : ", ") + name;
+    for (const std::filesystem::path& f : sim.recorded_files()) {
+      files += (files.empty() ? "" : ", ") + f.filename().string();
+    }
     std::fprintf(stderr, "wrote %s/{%s}\n", out.string().c_str(), files.c_str());
   }
   if (done < frames) {

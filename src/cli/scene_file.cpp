@@ -7,9 +7,15 @@
 
 namespace oba::cli {
 
-Result<World> load_command_scene(const std::string& path) {
+Result<oba::Scene> load_command_scene(const std::string& path) {
+  Result<oba::Scene> loaded = oba::Scene::load(path);
+  if (loaded.ok()) print_scene_warnings(path, loaded.value().warnings());
+  return loaded;
+}
+
+Result<World> load_command_world(const std::string& path) {
   Result<LoadedScene> loaded = read_scene_file(path);
-  if (!loaded.ok()) return Error{loaded.error()};
+  if (!loaded.ok()) return loaded.failure();
   print_scene_warnings(path, loaded.value().warnings);
   return std::move(loaded).value().world;
 }

@@ -72,7 +72,7 @@ TEST(SimulationApi, BadCallsComeBackAsErrors) {
   EXPECT_FALSE(sim.step(-1).ok());
   EXPECT_EQ(sim.body_name(BodyId{-1}), "");
   EXPECT_FALSE(sim.write_animation().ok());
-  EXPECT_THAT(sim.restore("not a checkpoint").error(), HasSubstr("restore:"));
+  EXPECT_THAT(sim.restore("not a checkpoint").error(), HasSubstr("not a checkpoint: "));
   EXPECT_FALSE(sim.load_checkpoint("/no/such/checkpoint").ok());
 }
 
@@ -155,6 +155,51 @@ TEST(SimulationApi, RecordWritesTheOutputsOfARun) {
   for (std::string line; std::getline(stats, line);) ++lines;
   EXPECT_EQ(lines, 1 + 4);  // the header and a row a frame
   std::filesystem::remove_all(dir);
+}
+
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(SimulationApi, AResumedRecordingIsTheRunThatNeverStopped) {
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path();
+  const std::filesystem::path whole = tmp / "oba_api_whole", cut = tmp / "oba_api_cut";
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(cut);
+  const Scene scene = column(3);
+  std::uint64_t hash = 0;
+  {
+    Simulation a = simulation_of(scene);
+    ASSERT_TRUE(a.record(whole, true).ok());
+    ASSERT_TRUE(a.step(6).ok());
+    (void)a.checkpoint();  // as the stopped run took one
+    ASSERT_TRUE(a.step(6).ok());
+    hash = a.state_hash();
+  }
+  std::string checkpoint;
+  {
+    Simulation b = simulation_of(scene);
+    ASSERT_TRUE(b.record(cut, true).ok());
+    ASSERT_TRUE(b.step(6).ok());
+    checkpoint = b.checkpoint();
+    ASSERT_TRUE(b.step(3).ok());  // frames past the checkpoint, then the run stops
+  }
+  Simulation c = simulation_of(scene);
+  ASSERT_TRUE(c.resume_recording(cut, checkpoint).ok());
+  EXPECT_EQ(c.frame(), 6);
+  EXPECT_FALSE(c.resume_recording(cut, checkpoint).ok());  // it records already
+  ASSERT_TRUE(c.step(6).ok());
+  ASSERT_TRUE(c.stop_recording().ok());
+  EXPECT_TRUE(c.recorded_files().empty());
+  EXPECT_EQ(c.state_hash(), hash);
+  for (const char* f : {"trajectory.csv", "contacts.csv", "animation.glb"}) {
+    EXPECT_EQ(file_text(cut / f), file_text(whole / f)) << f;
+  }
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(cut);
 }
 
 TEST(SimulationApi, TheVersionIsTheProjects) {

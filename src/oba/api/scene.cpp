@@ -1,29 +1,24 @@
 #include "oba/api/scene.h"
 
 #include "oba/api/scene_impl.h"
-#include "oba/scene/scene_loader.h"
 
 namespace oba {
 namespace {
 
-std::vector<Diagnostic> diagnostics_of(const std::vector<SceneWarning>& warnings) {
-  std::vector<Diagnostic> list;
-  for (const SceneWarning& w : warnings) list.push_back(Diagnostic{w.pointer, w.message});
-  return list;
-}
-
 Result<Scene> scene_of(Result<LoadedScene> loaded, const std::filesystem::path& base_dir) {
   if (!loaded) return loaded.failure();
-  LoadedScene& l = loaded.value();
-  Scene scene(base_dir);
-  Scene::Impl& impl = Scene::Impl::of(scene);
-  impl.warnings = diagnostics_of(l.warnings);
-  impl.builder = scene::SceneBuilder(impl.diagnostics, base_dir, std::move(l.world));
-  impl.paths = 0;
-  return scene;
+  return Scene::Impl::from_loaded(std::move(loaded).value(), base_dir);
 }
 
 }  // namespace
+
+Scene Scene::Impl::from_loaded(LoadedScene loaded, const std::filesystem::path& base_dir) {
+  Scene scene(base_dir);
+  Impl& impl = of(scene);
+  impl.warnings = std::move(loaded.warnings);
+  impl.builder = scene::SceneBuilder(impl.diagnostics, base_dir, std::move(loaded.world));
+  return scene;
+}
 
 Scene::Impl::Impl(std::filesystem::path dir) : base_dir(std::move(dir)), builder(diagnostics, base_dir) {
   builder.world().name = "scene";

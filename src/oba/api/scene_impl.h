@@ -10,6 +10,7 @@
 #include "oba/api/scene.h"
 #include "oba/scene/diagnostics.h"
 #include "oba/scene/scene_builder.h"
+#include "oba/scene/scene_loader.h"
 
 namespace oba {
 
@@ -20,6 +21,9 @@ struct Scene::Impl {
 
   static Impl& of(Scene& scene) { return *scene.impl_; }
   static const Impl& of(const Scene& scene) { return *scene.impl_; }
+  // The scene the loader read (Scene::load, Scene::parse, and the Python
+  // package, which reads the file itself to keep its text).
+  static Scene from_loaded(LoadedScene loaded, const std::filesystem::path& base_dir);
 
   // Runs one add of the builder with diagnostics of its own: its problems
   // as the error (the builder leaves the world as it was), its warnings kept.
@@ -27,7 +31,7 @@ struct Scene::Impl {
   auto checked(Add add) -> Result<decltype(add())> {
     diagnostics = scene::Diagnostics(builder.world().name);
     auto id = add();
-    for (const SceneWarning& w : diagnostics.warnings()) warnings.push_back(Diagnostic{w.pointer, w.message});
+    warnings.insert(warnings.end(), diagnostics.warnings().begin(), diagnostics.warnings().end());
     if (!diagnostics.empty()) return diagnostics.to_error();
     return id;
   }

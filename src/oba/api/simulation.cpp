@@ -1,13 +1,9 @@
 #include "oba/api/simulation.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "oba/api/scene_impl.h"
-#include "oba/collision/close_pairs.h"
-#include "oba/io/checkpoint.h"
-#include "oba/io/run_outputs.h"
-#include "oba/sim/frame_loop.h"
+#include "oba/api/simulation_impl.h"
 #include "oba/world/state_hash.h"
 
 namespace oba {
@@ -21,57 +17,6 @@ bool finite(const BodyState& s) {
 BodyState state_of(const Body& b) { return BodyState{b.x, b.q, b.velocity(), b.angular_velocity()}; }
 
 }  // namespace
-
-struct Simulation::Impl {
-  explicit Impl(World w) : world(std::move(w)), loop(std::make_unique<FrameLoop>(world)) {
-    initial = capture_checkpoint(world);
-  }
-
-  bool has(BodyId id) const { return id.valid() && static_cast<size_t>(id.index) < world.bodies.size(); }
-  const Body& body(BodyId id) const { return world.bodies[static_cast<size_t>(id.index)]; }
-  Error no_body(BodyId id) const {
-    return Error{"no body has id " + std::to_string(id.index) + " (the scene has " +
-                 std::to_string(world.bodies.size()) + ")"};
-  }
-
-  // The frame loop anew on the present state, as a simulation started from
-  // it: accelerations from its contacts, no warm starts.
-  void restart() { loop = std::make_unique<FrameLoop>(world); }
-
-  // After a write that moved bodies: the check of a scene's start
-  // (collision::find_overlaps at the contact tolerance, as the loader's);
-  // on an overlap, puts `before` back and says which bodies.
-  Status refuse_overlaps(const std::string& what, const Checkpoint& before) {
-    const std::vector<collision::Overlap> overlaps =
-        collision::find_overlaps(world, world.settings.solver.contact_tolerance);
-    if (overlaps.empty()) return Done{};
-    const collision::Overlap& o = overlaps.front();
-    std::ostringstream m;
-    m.precision(3);
-    m << what << ": body '" << world.bodies[static_cast<size_t>(o.body_a)].name << "' would overlap body '"
-      << world.bodies[static_cast<size_t>(o.body_b)].name << "' by " << o.depth << " m (" << overlaps.size()
-      << " overlapping pair" << (overlaps.size() == 1 ? "" : "s") << "); the state is unchanged";
-    (void)restore_checkpoint(before, world);
-    return Error{m.str()};
-  }
-
-  // The state now; the warm starts are dropped, as `oba run
-  // --checkpoint-every` drops them, so that this run and any restored from
-  // the checkpoint compute the same frames.
-  Checkpoint take_checkpoint() {
-    Checkpoint c = capture_checkpoint(world);
-    c.scene = world.name;
-    c.frames_total = world.settings.frames;
-    loop->reset_caches();
-    return c;
-  }
-
-  World world;
-  std::unique_ptr<FrameLoop> loop;
-  Checkpoint initial;
-  std::optional<RunOutputs> outputs;
-  FrameStats last;
-};
 
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::~Simulation() {
@@ -92,21 +37,35 @@ Result<Simulation> Simulation::create(const Scene& scene) {
 }
 
 Status Simulation::record(const std::filesystem::path& dir, bool contacts) {
-  if (impl_->outputs) return Error{"record: the simulation already records into " + impl_->outputs->dir().string()};
+  if (impl_->outputs) return Error{"the simulation already records into " + impl_->outputs->dir().string()};
   Result<RunOutputs> created = RunOutputs::create(dir, impl_->world, FrameStats::kColumns, contacts);
   if (!created) return created.failure();
   impl_->outputs.emplace(std::move(created).value());
+  impl_->records_contacts = contacts;
   return Done{};
 }
 
 Status Simulation::write_animation() const {
-  if (!impl_->outputs) return Error{"write_animation: the simulation records nothing (record(dir) first)"};
+  if (!impl_->outputs) return Error{"the simulation records nothing (record(dir) first)"};
   if (Result<size_t> r = impl_->outputs->write_glb(); !r) return r.failure();
   return Done{};
 }
 
+Status Simulation::stop_recording() {
+  if (Status r = write_animation(); !r) return r;
+  impl_->outputs.reset();
+  return Done{};
+}
+
+std::vector<std::filesystem::path> Simulation::recorded_files() const {
+  std::vector<std::filesystem::path> files;
+  if (!impl_->outputs) return files;
+  for (const std::string& name : impl_->outputs->file_names()) files.push_back(impl_->outputs->dir() / name);
+  return files;
+}
+
 Result<FrameStats> Simulation::step(int frames) {
-  if (frames < 0) return Error{"step: the number of frames must be >= 0, got " + std::to_string(frames)};
+  if (frames < 0) return Error{"the number of frames must be >= 0, got " + std::to_string(frames)};
   for (int i = 0; i < frames; ++i) {
     impl_->last = impl_->loop->step();
     if (impl_->outputs) {
@@ -165,7 +124,7 @@ std::vector<ContactPoint> Simulation::contacts() const {
 Status Simulation::set_bodies(std::span<const BodyState> states) {
   World& world = impl_->world;
   if (states.size() != world.bodies.size()) {
-    return Error{"set_bodies: " + std::to_string(states.size()) + " states for " +
+    return Error{std::to_string(states.size()) + " states for " +
                  std::to_string(world.bodies.size()) + " bodies"};
   }
   bool moves = false;
@@ -173,7 +132,7 @@ Status Simulation::set_bodies(std::span<const BodyState> states) {
     const Body& b = world.bodies[i];
     const BodyState& s = states[i];
     const BodyState now = state_of(b);
-    const std::string which = "set_bodies: body '" + b.name + "'";
+    const std::string which = "body '" + b.name + "'";
     if (!finite(s)) return Error{which + ": its state must be finite"};
     const bool turned = s.orientation.coeffs() != now.orientation.coeffs();
     // Kept as given (a state read and written back keeps its bits), so it
@@ -202,7 +161,7 @@ Status Simulation::set_bodies(std::span<const BodyState> states) {
     if (s.angular_velocity != now.angular_velocity) b.l = b.inertia_world() * s.angular_velocity;
   }
   if (moves) {
-    if (Status r = impl_->refuse_overlaps("set_bodies", before); !r) return r;
+    if (Status r = impl_->refuse_overlaps(before); !r) return r;
   }
   impl_->restart();
   return Done{};
@@ -219,27 +178,44 @@ std::string Simulation::checkpoint() { return format_checkpoint(impl_->take_chec
 
 Status Simulation::restore(std::string_view text) {
   Result<Checkpoint> parsed = parse_checkpoint(text);
-  if (!parsed) return Error{"restore: " + parsed.error()};
+  if (!parsed) return Error{"not a checkpoint: " + parsed.error()};
   const Checkpoint& c = parsed.value();
   World& world = impl_->world;
   if (c.bodies.size() != world.bodies.size()) {
-    return Error{"restore: the checkpoint has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
+    return Error{"it has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
                  std::to_string(world.bodies.size())};
   }
   // The files hold every frame once, in order: another frame would repeat or skip some.
   if (impl_->outputs && c.frame != world.frame) {
-    return Error{"restore: the simulation records into " + impl_->outputs->dir().string() +
+    return Error{"the simulation records into " + impl_->outputs->dir().string() +
                  ", which cannot go from frame " + std::to_string(world.frame) + " to frame " +
-                 std::to_string(c.frame) + "; only a checkpoint of frame " + std::to_string(world.frame) +
+                 std::to_string(c.frame) + "; only the state of frame " + std::to_string(world.frame) +
                  " can be restored"};
   }
   const Checkpoint before = capture_checkpoint(world);
   (void)restore_checkpoint(c, world);
-  if (Status r = impl_->refuse_overlaps("restore", before); !r) return r;
-  impl_->restart();
-  // The constructor recomputed the accelerations; the checkpoint's own go on.
-  (void)restore_checkpoint(c, world);
-  impl_->last = FrameStats{};
+  if (Status r = impl_->refuse_overlaps(before); !r) return r;
+  impl_->restart_from(c);
+  return Done{};
+}
+
+Status Simulation::resume_recording(const std::filesystem::path& dir, std::string_view checkpoint) {
+  if (impl_->outputs) return Error{"the simulation already records into " + impl_->outputs->dir().string()};
+  Result<Checkpoint> parsed = parse_checkpoint(checkpoint);
+  if (!parsed) return Error{"not a checkpoint: " + parsed.error()};
+  const Checkpoint& c = parsed.value();
+  if (c.bodies.size() != impl_->world.bodies.size()) {
+    return Error{"it has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
+                 std::to_string(impl_->world.bodies.size())};
+  }
+  // The files up to the checkpoint are rewritten from those in `dir`, on
+  // the scene's start: RunOutputs::resume takes the world from there.
+  (void)restore_checkpoint(impl_->initial, impl_->world);
+  Result<RunOutputs> resumed = RunOutputs::resume(dir, c, impl_->world, FrameStats::kColumns);
+  if (!resumed) return resumed.failure();
+  impl_->outputs.emplace(std::move(resumed).value());
+  impl_->records_contacts = c.contacts;
+  impl_->restart_from(c);
   return Done{};
 }
 

@@ -61,10 +61,23 @@ class Simulation {
   // `contacts`, contacts.csv (docs/outputs.md), through the same code as the
   // command, so the same run gives the same bytes. The trajectory and the
   // statistics are written a frame at a time; animation.glb by
-  // write_animation() and when the simulation is destroyed.
+  // write_animation(), stop_recording() and when the simulation is destroyed.
   Status record(const std::filesystem::path& dir, bool contacts = false);
+  // Takes up a run recorded into `dir` that stopped after `checkpoint` was
+  // taken (its text, as checkpoint() gives it, of a simulation of this
+  // scene): the files there are rewritten up to the checkpoint's frame (a
+  // killed run may have written later frames), the state is the
+  // checkpoint's, and the recording goes on from it, bit for bit as if the
+  // run had never stopped (`oba run --resume`). contacts.csv goes on when the
+  // run wrote it. Refused when the simulation records already.
+  Status resume_recording(const std::filesystem::path& dir, std::string_view checkpoint);
   // Writes animation.glb with every frame recorded so far (atomically).
   Status write_animation() const;
+  // Writes animation.glb and ends the recording: the files are complete,
+  // and later frames are not recorded.
+  Status stop_recording();
+  // The files being recorded, animation.glb first (none when not recording).
+  std::vector<std::filesystem::path> recorded_files() const;
 
   // Advances `frames` frames (>= 0) and returns the statistics of the last
   // (those of the current frame when `frames` is 0). Fails only when an
@@ -111,8 +124,9 @@ class Simulation {
   // Back to the scene's start (while recording, only at frame 0).
   Status reset();
 
+  struct Impl;  // api/simulation_impl.h, not installed
+
  private:
-  struct Impl;
   explicit Simulation(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,86 @@
+// What an oba::Simulation holds: the world, its frame loop and its
+// recording. Not installed: the API's own files and the in-tree command and
+// Python package see it (the command's --dump-qp reaches the frame loop
+// through it), a program embedding oba does not.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "oba/api/simulation.h"
+#include "oba/collision/close_pairs.h"
+#include "oba/io/checkpoint.h"
+#include "oba/io/run_outputs.h"
+#include "oba/sim/frame_loop.h"
+#include "oba/world/world.h"
+
+namespace oba {
+
+struct Simulation::Impl {
+  static Impl& of(Simulation& sim) { return *sim.impl_; }
+
+  explicit Impl(World w) : world(std::move(w)), loop(std::make_unique<FrameLoop>(world)) {
+    initial = capture_checkpoint(world);
+  }
+
+  bool has(BodyId id) const { return id.valid() && static_cast<size_t>(id.index) < world.bodies.size(); }
+  const Body& body(BodyId id) const { return world.bodies[static_cast<size_t>(id.index)]; }
+  Error no_body(BodyId id) const {
+    return Error{"no body has id " + std::to_string(id.index) + " (the scene has " +
+                 std::to_string(world.bodies.size()) + ")"};
+  }
+
+  // The frame loop anew on the present state, as a simulation started from
+  // it: accelerations from its contacts, no warm starts.
+  void restart() { loop = std::make_unique<FrameLoop>(world); }
+  // The frame loop anew on `c`'s state, its accelerations the checkpoint's
+  // own: what `oba run --resume` does.
+  void restart_from(const Checkpoint& c) {
+    (void)restore_checkpoint(c, world);
+    restart();
+    (void)restore_checkpoint(c, world);
+    loop->reset_caches();
+    last = FrameStats{};
+  }
+
+  // After a write that moved bodies: the check of a scene's start
+  // (collision::find_overlaps at the contact tolerance, as the loader's);
+  // on an overlap, puts `before` back and says which bodies.
+  Status refuse_overlaps(const Checkpoint& before) {
+    const std::vector<collision::Overlap> overlaps =
+        collision::find_overlaps(world, world.settings.solver.contact_tolerance);
+    if (overlaps.empty()) return Done{};
+    const collision::Overlap& o = overlaps.front();
+    std::ostringstream m;
+    m.precision(3);
+    m << "body '" << world.bodies[static_cast<size_t>(o.body_a)].name << "' would overlap body '"
+      << world.bodies[static_cast<size_t>(o.body_b)].name << "' by " << o.depth << " m (" << overlaps.size()
+      << " overlapping pair" << (overlaps.size() == 1 ? "" : "s") << "); the state is unchanged";
+    (void)restore_checkpoint(before, world);
+    return Error{m.str()};
+  }
+
+  // The state now; the warm starts are dropped, as `oba run
+  // --checkpoint-every` drops them, so that this run and any restored from
+  // the checkpoint compute the same frames.
+  Checkpoint take_checkpoint() {
+    Checkpoint c = capture_checkpoint(world);
+    c.scene = world.name;
+    c.frames_total = world.settings.frames;
+    c.contacts = outputs.has_value() && records_contacts;
+    loop->reset_caches();
+    return c;
+  }
+
+  World world;
+  std::unique_ptr<FrameLoop> loop;
+  Checkpoint initial;
+  std::optional<RunOutputs> outputs;
+  bool records_contacts = false;  // outputs has contacts.csv
+  FrameStats last;
+};
+
+}  // namespace oba
