@@ -126,6 +126,18 @@ def test_scene_error_carries_the_json_pointer():
         oba.Scene.load(SCENES / "no-such-scene.json")
 
 
+@pytest.mark.parametrize("overlap", ["1e-05", "0.001", "0.004"])
+def test_an_overlap_at_the_start_is_refused_with_the_pair_and_its_depth(overlap):
+    cube = {"name": "cube", "type": "box", "half_extents": [0.05, 0.05, 0.05]}
+    scene = {"materials": [{"name": "wood"}], "shapes": [cube],
+             "bodies": [{"name": "left", "shape": "cube", "material": "wood", "position": [0, 0, 1]},
+                        {"name": "right", "shape": "cube", "material": "wood",
+                         "position": [0.1 - float(overlap), 0, 1]}]}
+    with pytest.raises(oba.SceneError,
+                       match=rf"^two:/bodies/0: body 'left' overlaps body 'right' \(/bodies/1\) by {overlap} m at the start"):
+        oba.Scene.from_dict(scene, name="two")
+
+
 def test_contacts_and_stats():
     sim = oba.Simulation(stack())
     stats = sim.step(15)

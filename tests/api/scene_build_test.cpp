@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <sstream>
 
 #include "oba/oba.h"
 
@@ -206,6 +207,26 @@ TEST(SceneBuild, AnOverlappingStartIsRefusedNamingThePair) {
   ASSERT_FALSE(sim.ok());
   EXPECT_THAT(sim.error(), HasSubstr("body 'low' overlaps body 'sunk'"));
   EXPECT_EQ(sim.diagnostics()[0].pointer, "/bodies/1");
+}
+
+TEST(SceneBuild, EvenASmallOverlapAtTheStartIsRefusedWithItsDepth) {
+  for (const double overlap : {1e-5, 1e-3, 4e-3}) {
+    Scene scene;
+    const MaterialId wood = scene.add_material({.name = "wood"}).value();
+    const ShapeId cube = scene.add_shape(ShapeDef::box({0.05, 0.05, 0.05})).value();
+    BodyDef left{.name = "left", .shape = cube, .material = wood};
+    BodyDef right{.name = "right", .shape = cube, .material = wood};
+    right.pose.position.x() = 0.1 - overlap;
+    ASSERT_TRUE(scene.add_body(left).ok());
+    ASSERT_TRUE(scene.add_body(right).ok());
+    Result<Simulation> sim = Simulation::create(scene);
+    ASSERT_FALSE(sim.ok()) << overlap;
+    std::ostringstream depth;
+    depth.precision(3);
+    depth << "by " << overlap << " m at the start";
+    EXPECT_THAT(sim.error(), HasSubstr("body 'left' overlaps body 'right'"));
+    EXPECT_THAT(sim.error(), HasSubstr(depth.str()));
+  }
 }
 
 TEST(SceneBuild, AFileThatIsNotJsonIsReportedByLineAndColumn) {

@@ -10,7 +10,8 @@
 # paddle   an animated passive paddle pushes three boxes along its keyed path
 # report   a non-convex mesh is reported, an unmappable object listed, loose
 #          parts become parts; the operator runs headless; oba's refusal of
-#          overlapping objects comes back naming them
+#          overlapping objects, by 0.1 m or by 1e-5 m, comes back naming them
+#          and the depth
 # cancel   a cancelled run leaves the scene and the saved .blend unchanged
 # names    long names, one the prefix of another: the volumes and masses by name
 # trajectory  a trajectory.csv empty, cut short or not oba's: the modal
@@ -430,6 +431,21 @@ def scenario_report(addon):
         print("addon_test: oba refused:", e)
         check("'Overlap A'" in str(e) and "'Overlap B'" in str(e), f"the error does not name the objects: {e}")
         check(e.report is not None and "Hinge" in dict(e.report.unmapped), "the refused job lost the export's report")
+    # So is an overlap far too small to see: any deeper than the overlap
+    # tolerance, with its depth.
+    for name in ("Overlap A", "Overlap B"):
+        bpy.data.objects.remove(bpy.data.objects[name])
+    for depth in ("1e-05", "0.001", "0.004"):
+        left = rigid(cube("Touch A", 0.1, (0, -3, 1)), 'ACTIVE', 'BOX')
+        right = rigid(cube("Touch B", 0.1, (0.1 - float(depth), -3, 1)), 'ACTIVE', 'BOX')
+        try:
+            addon.job.SimulationJob(scene, bpy.context.evaluated_depsgraph_get(), oba, None, out)
+            check(False, f"objects overlapping by {depth} m were simulated")
+        except addon.job.JobError as e:
+            check("'Touch A'" in str(e) and "'Touch B'" in str(e) and f"by {depth} m" in str(e),
+                  f"the error does not name the objects and the depth {depth}: {e}")
+        bpy.data.objects.remove(left)
+        bpy.data.objects.remove(right)
 
 
 def scenario_cancel(addon):

@@ -249,6 +249,34 @@ TEST(ValidateJson, ValidFlagAndEveryErrorWithItsPointer) {
   EXPECT_EQ(j.at("errors")[0].at("message"), "no such file");
 }
 
+// Two 10 cm cubes, the second `overlap` metres into the first.
+std::string overlapping_cubes(double overlap) {
+  std::ostringstream json;
+  json.precision(17);
+  json << R"({"materials": [{"name": "wood"}], "shapes": [{"name": "cube", "type": "box", "half_extents": [0.05, 0.05, 0.05]}],
+    "bodies": [{"name": "left", "shape": "cube", "material": "wood", "position": [0, 0, 1]},
+               {"name": "right", "shape": "cube", "material": "wood", "position": [)"
+       << 0.1 - overlap << R"(, 0, 1]}]})";
+  return json.str();
+}
+
+TEST(Validate, AnOverlapAtTheStartIsRefusedByValidateAndRunNamingThePairAndTheDepth) {
+  const fs::path scene = kScratch / "overlap.json";
+  for (const char* depth : {"1e-05", "0.001", "0.004"}) {
+    std::ofstream(scene) << overlapping_cubes(std::stod(depth));
+    for (const std::string& command : {std::string("validate "), "run -q --frames 1 --out " + (kScratch / "overlap").string() + " "}) {
+      const Output o = oba(command + scene.string());
+      EXPECT_EQ(o.code, 3) << command << depth;
+      EXPECT_THAT(o.err, HasSubstr("overlap.json:/bodies/0: body 'left' overlaps body 'right' (/bodies/1) by " +
+                                   std::string(depth) + " m at the start"))
+          << command << depth;
+    }
+  }
+  // Touching is not overlapping.
+  std::ofstream(scene) << overlapping_cubes(0.0);
+  EXPECT_EQ(oba("validate " + scene.string()).code, 0);
+}
+
 TEST(Validate, RefusesAHugeSceneFileAtOnce) {
   const fs::path huge = kScratch / "huge.json";
   ASSERT_EQ(std::system(("truncate -s 2G " + huge.string()).c_str()), 0);  // sparse: no disk used

@@ -5,7 +5,7 @@ oba_add_test(scene_tests
     obj_file_test.cpp
     mesh_file_test.cpp
     scene_fuzz_test.cpp
-  LIBS oba_scene oba_io)
+  LIBS oba_scene oba_io oba_collision)
 
 # docs/scene.schema.json against the bundled scenes and, on mutated scenes,
 # against the loader (`oba validate`); Debian's python3-jsonschema.

@@ -280,7 +280,12 @@ TEST(SceneErrors, BodiesOverlappingAtTheStart) {
   json s = minimal_scene();
   s["bodies"][2]["position"] = {0.1, 0, 1.5};  // 0.5 m into a
   EXPECT_EQ(load_error(s),
-            "t.json:/bodies/1: body 'a' overlaps body 'b' (/bodies/2) by 0.5 m at the start (parts 0 and 0)");
+            "t.json:/bodies/1: body 'a' overlaps body 'b' (/bodies/2) by 0.5 m at the start (parts 0 and 0; at most "
+            "1.73e-06 m is allowed: solver.overlap_tolerance times the smaller diameter)");
+  // Overlapping by a tenth of a millimetre is overlapping too.
+  s["bodies"][1]["position"] = {0, 0, 0.5};
+  s["bodies"][2]["position"] = {0, 0, 1.4999};
+  EXPECT_THAT(load_error(s), HasSubstr("by 0.0001 m at the start"));
   // Resting on the floor, or touching each other, is contact, not overlap.
   s["bodies"][1]["position"] = {0, 0, 0.5};
   s["bodies"][2]["position"] = {0, 0, 1.5};

@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
+#include "oba/collision/close_pairs.h"
 #include "oba/geometry/rotation.h"
 #include "scene_test_util.h"
 
@@ -353,6 +355,27 @@ TEST(SceneWorld, BundledStack) {
     heights.emplace_back(lo, hi);
   }
   EXPECT_EQ(cubes, 10);
+}
+
+// Every bundled scene (and the example's) starts with no two bodies
+// overlapping beyond the overlap tolerance, by the exact narrow phase: the
+// loader would refuse one that did, and this names it.
+TEST(SceneWorld, EveryBundledSceneStartsApart) {
+  int scenes = 0;
+  for (const char* folder : {"/scenes", "/scenes/first", "/examples/embed"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(OBA_SOURCE_DIR) + folder)) {
+      if (entry.path().extension() != ".json") continue;
+      ++scenes;
+      Result<World> loaded = load_scene_file(entry.path());
+      ASSERT_TRUE(loaded.ok()) << loaded.error();
+      const World& w = loaded.value();
+      for (const collision::Overlap& o : collision::find_overlaps(w, 0.0, w.settings.solver.overlap_tolerance)) {
+        ADD_FAILURE() << entry.path() << ": " << w.bodies[static_cast<size_t>(o.body_a)].name << " overlaps "
+                      << w.bodies[static_cast<size_t>(o.body_b)].name << " by " << o.depth << " m";
+      }
+    }
+  }
+  EXPECT_GE(scenes, 16);  // the thirteen of scenes/, two first scenes and the example's
 }
 
 }  // namespace

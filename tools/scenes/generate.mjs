@@ -357,8 +357,11 @@ function piles(name, nx, ny) {
   const bodies = [staticBox("floor", "floor", [0, 0, -0.25])];
   // One pile, 2 cm between layers: four cubes, two slabs across them, then
   // a hexagonal prism, a cube, a triangular prism and a hexagonal prism.
-  const layout = [["cube", -0.21, -0.21, 0.21], ["cube", 0.21, -0.21, 0.21], ["cube", -0.21, 0.21, 0.21],
-                  ["cube", 0.21, 0.21, 0.21], ["slab", 0.0, -0.21, 0.5], ["slab", 0.0, 0.21, 0.5],
+  // The cubes stand 4 cm apart, so that turned by up to 3 degrees (their
+  // corners reach 0.2 (cos 3° + sin 3°) = 0.2102 m out) they start apart:
+  // the loader refuses any overlap at the start (docs/scene-format.md).
+  const layout = [["cube", -0.22, -0.22, 0.21], ["cube", 0.22, -0.22, 0.21], ["cube", -0.22, 0.22, 0.21],
+                  ["cube", 0.22, 0.22, 0.21], ["slab", 0.0, -0.22, 0.5], ["slab", 0.0, 0.22, 0.5],
                   ["prism", 0.0, 0.0, 0.72], ["cube", 0.0, 0.0, 1.06], ["wedge", 0.0, 0.0, 1.38],
                   ["prism", 0.0, 0.0, 1.62]];
   for (let py = 0; py < ny; ++py) {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "oba/api/simulation.h"
-#include "oba/collision/close_pairs.h"
+#include "oba/scene/overlap_validation.h"
 #include "oba/io/checkpoint.h"
 #include "oba/io/run_outputs.h"
 #include "oba/sim/frame_loop.h"
@@ -47,11 +47,10 @@ struct Simulation::Impl {
   }
 
   // After a write that moved bodies: the check of a scene's start
-  // (collision::find_overlaps at the contact tolerance, as the loader's);
-  // on an overlap, puts `before` back and says which bodies.
+  // (scene::start_overlaps, the loader's); on an overlap, puts `before`
+  // back and says which bodies.
   Status refuse_overlaps(const Checkpoint& before) {
-    const std::vector<collision::Overlap> overlaps =
-        collision::find_overlaps(world, world.settings.solver.contact_tolerance);
+    const std::vector<collision::Overlap> overlaps = scene::start_overlaps(world);
     if (overlaps.empty()) return Done{};
     const collision::Overlap& o = overlaps.front();
     std::ostringstream m;

@@ -82,7 +82,7 @@ const std::vector<ClosePair>& CollisionDetector::find_close_pairs(const World& w
   return find_close_pairs(world, own_poses_, world.settings.solver.close_distance);
 }
 
-std::vector<Overlap> find_overlaps(const World& world, double tolerance) {
+std::vector<Overlap> find_overlaps(const World& world, double tolerance, double relative) {
   std::vector<Pose> poses(world.bodies.size());
   for (size_t i = 0; i < world.bodies.size(); ++i) poses[i] = world.bodies[i].pose();
   BroadPhase broad;
@@ -93,7 +93,9 @@ std::vector<Overlap> find_overlaps(const World& world, double tolerance) {
     const SeparatingPlane plane = separating_plane(place(world, poses, pair.body_a, pair.part_a),
                                                    place(world, poses, pair.body_b, pair.part_b), cache, scratch);
     const double depth = -plane.distance;
-    if (depth <= tolerance) continue;
+    const double smaller = std::min(world.shape_of(world.bodies[static_cast<size_t>(pair.body_a)]).diameter(),
+                                    world.shape_of(world.bodies[static_cast<size_t>(pair.body_b)]).diameter());
+    if (depth <= tolerance + relative * smaller) continue;
     // Pairs come sorted by bodies: parts of one body pair are adjacent.
     if (!overlaps.empty() && overlaps.back().body_a == pair.body_a && overlaps.back().body_b == pair.body_b) {
       if (depth > overlaps.back().depth) overlaps.back() = Overlap{pair.body_a, pair.body_b, pair.part_a, pair.part_b, depth};

@@ -91,9 +91,10 @@ struct Overlap {
 };
 
 // Every pair of bodies that may collide (not both static or animated, not
-// linked by a joint) whose parts overlap by more than `tolerance`: the scene
-// loader's check of a start state and the tests' check of every frame.
-// Sorted by bodies.
-std::vector<Overlap> find_overlaps(const World& world, double tolerance);
+// linked by a joint) whose parts overlap by more than `tolerance` plus
+// `relative` times the smaller of the two bodies' diameters: the scene
+// loader's check of a start state (scene/overlap_validation.h) and the
+// tests' check of every frame. Sorted by bodies.
+std::vector<Overlap> find_overlaps(const World& world, double tolerance, double relative = 0.0);
 
 }  // namespace oba::collision

@@ -1,6 +1,7 @@
 // What one frame cost and found: the rows of the statistics CSV, whose
 // columns follow the paper's Table 2 (close pairs, collisions, contacts, QPs,
-// rollbacks) plus the time of each stage, the energies and the state hash.
+// rollbacks) plus the time of each stage, the energies and the state hash
+// (docs/outputs.md). Part of the public API: Simulation::step returns it.
 #pragma once
 
 #include <array>
@@ -20,11 +21,11 @@ struct FrameStats {
   int qps = 0;                  // QPs solved by all stages
   int rollbacks = 0;
   int position_iterations = 0;
-  double position_seconds = 0.0;
+  double position_seconds = 0.0;      // wall clock of the stages, s
   double momentum_seconds = 0.0;
   double acceleration_seconds = 0.0;
-  double kinetic_energy = 0.0;
-  double potential_energy = 0.0;
+  double kinetic_energy = 0.0;    // J, at the frame's end
+  double potential_energy = 0.0;  // J, -m g·x summed
   int warnings = 0;             // recoveries (infeasible positions, non-finite state)
   int energy_limited = 0;       // groups of bodies whose velocities the energy guard scaled
   int rd_events = 0;            // collisions resolved by the hybrid's retroactive detection

@@ -11,10 +11,10 @@ namespace oba {
 // away from the centre, scaled linearly from full at the centre to zero at
 // the radius, through its centre of mass.
 struct BlastEvent {
-  int frame = 0;
-  Vec3 center = Vec3::Zero();
-  double radius = 1.0;
-  double impulse = 0.0;
+  int frame = 0;               // >= 0: 0 is before the first frame
+  Vec3 center = Vec3::Zero();  // m, within ±1e6
+  double radius = 1.0;         // m, > 0
+  double impulse = 0.0;        // N·s at the centre, >= 0
 };
 
 }  // namespace oba
