@@ -42,10 +42,10 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_package(Threads REQUIRED)
 
-# The libraries go into the Python extension module, a shared object.
-if(oba_python)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+# Position-independent code always: the libraries go into the Python
+# extension module, a shared object, and liboba.a into programs that
+# Debian's compiler links as position-independent executables by default.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Flags shared by every target of the project.
 add_library(oba_options INTERFACE)

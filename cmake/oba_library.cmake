@@ -68,4 +68,9 @@ target_include_directories(oba_library PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>  # oba/api/version.h
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(oba_library PUBLIC cxx_std_20)
+# The library's inline and template code (its headers, Eigen's) is compiled
+# into the program too, and the linker keeps one copy: without fused
+# multiply-adds there as in the library, so that a program's frames are the
+# bits of `oba run`'s (docs/architecture.md: determinism).
+target_compile_options(oba_library INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
 target_link_libraries(oba_library PUBLIC Eigen3::Eigen PRIVATE ${oba_library_dependencies})

@@ -56,7 +56,7 @@ install(EXPORT obaTargets NAMESPACE oba:: DESTINATION ${OBA_INSTALL_CMAKEDIR} FI
 configure_package_config_file(cmake/obaConfig.cmake.in ${PROJECT_BINARY_DIR}/package/obaConfig.cmake
                               INSTALL_DESTINATION ${OBA_INSTALL_CMAKEDIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/package/obaConfigVersion.cmake
-                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/package/obaConfig.cmake ${PROJECT_BINARY_DIR}/package/obaConfigVersion.cmake
         DESTINATION ${OBA_INSTALL_CMAKEDIR})
 

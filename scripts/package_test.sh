@@ -155,8 +155,9 @@ export PKG_CONFIG_PATH=$libdir/pkgconfig
 [ "$(pkg-config --modversion oba)" = "$version" ] || fail "pkg-config --modversion oba: $(pkg-config --modversion oba)"
 pc_flags=$(pkg-config --cflags --libs oba) || fail "pkg-config --cflags --libs oba"
 echo "     pkg-config --cflags --libs oba: $pc_flags"
+# No -std or -ffp-contract of our own: oba.pc must give them.
 # shellcheck disable=SC2086  # pkg-config's flags are words
-logged "$tmp/pkg-config.log" g++ -std=c++20 -O2 "$here/examples/embed/main.cpp" $pc_flags -o "$tmp/pile-pc"
+logged "$tmp/pkg-config.log" g++ -O2 "$here/examples/embed/main.cpp" $pc_flags -o "$tmp/pile-pc"
 "$tmp/pile-pc" "$tmp/pkg-config-out" > "$tmp/pile-pc.txt" || fail "pkg-config: the example failed"
 compare pkg-config "$tmp/pile-pc.txt" "$tmp/pkg-config-out"
 unset PKG_CONFIG_PATH

@@ -5,7 +5,7 @@ docs/blender.md says how to install it and what maps to what."""
 bl_info = {
     "name": "oba rigid bodies",
     "author": "the oba project",
-    "version": (0, 1, 0),
+    "version": (0, 2, 0),
     "blender": (3, 4, 0),
     "location": "Properties > Physics > oba",
     "description": "Simulates the Rigid Body World with oba and keys the objects on every frame",

@@ -321,9 +321,10 @@ second) and ``bodies`` (k, 2, body indices).
       .def_property("angular_velocities", &PySimulation::angular_velocities, &PySimulation::set_angular_velocities,
                     "(n, 3) angular velocities in world axes, rad/s (written as angular momenta l = I ω).")
       .def_property("state", &PySimulation::state, &PySimulation::set_state,
-                    "The full state (oba.State); setting it goes on as `oba run --resume` from it. With an output "
-                    "folder, only a state of the current frame can be set (ValueError otherwise): the files "
-                    "hold every frame once, in order.")
+                    "The full state (oba.State); setting it goes on as `oba run --resume` from it. Reading it "
+                    "drops the warm starts between frames, as a checkpoint of `oba run` does, so that this run "
+                    "and every run set to it go on bit for bit alike. With an output folder, only a state of the "
+                    "current frame can be set (ValueError otherwise): the files hold every frame once, in order.")
       .def("reset", &PySimulation::reset,
            "Goes back to the scene's start: the same frames follow, bit for bit (and stats_history starts again). "
            "With an output folder, only at frame 0.")

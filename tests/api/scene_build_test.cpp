@@ -127,14 +127,21 @@ TEST(SceneBuild, ADegenerateHullIsRefused) {
   Scene scene;
   Result<ShapeId> flat = scene.add_shape(ShapeDef::hull({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}));
   ASSERT_FALSE(flat.ok());
-  EXPECT_EQ(flat.diagnostics()[0].pointer, "/shapes/0/parts/0/points");
+  // A shape of one part is placed as a file writes it: the part is the shape.
+  EXPECT_EQ(flat.diagnostics()[0].pointer, "/shapes/0/points");
   EXPECT_THAT(flat.error(), HasSubstr("degenerate hull"));
   Result<ShapeId> none = scene.add_shape(ShapeDef{});
   ASSERT_FALSE(none.ok());
   EXPECT_THAT(none.error(), HasSubstr("at least one part"));
   Result<ShapeId> missing = scene.add_shape(ShapeDef::mesh("no/such/file.obj"));
   ASSERT_FALSE(missing.ok());
-  EXPECT_EQ(missing.diagnostics()[0].pointer, "/shapes/0/parts/0/file");
+  EXPECT_EQ(missing.diagnostics()[0].pointer, "/shapes/0/file");
+  Result<ShapeId> pair = scene.add_shape(ShapeDef::compound({PartDef::box({1, 1, 1}), PartDef::sphere(-1)}));
+  ASSERT_FALSE(pair.ok());
+  EXPECT_EQ(pair.diagnostics()[0].pointer, "/shapes/0/parts/1/radius");
+  PartDef odd = PartDef::box({1, 1, 1});
+  odd.kind = static_cast<PartDef::Kind>(42);
+  EXPECT_THAT(scene.add_shape(ShapeDef{{odd}}).error(), HasSubstr("/shapes/0/kind: must be one of box"));
   // The refused shapes took no id: the next is the first.
   EXPECT_EQ(scene.add_shape(ShapeDef::box({1, 1, 1})).value(), ShapeId{0});
 }
@@ -164,6 +171,54 @@ TEST(SceneBuild, NonFiniteNumbersAreRefusedEachAtItsCoordinate) {
   EXPECT_EQ(st.diagnostics()[0].pointer, "/frame_time");
   EXPECT_EQ(st.diagnostics()[1].pointer, "/solver/rotation_bound");
   EXPECT_EQ(scene.settings().frames, 60);  // refused settings are not taken
+}
+
+TEST(SceneBuild, TheSameValueIsRefusedAsAFileRefusesIt) {
+  // Speeds beyond 1e5 (a speed of 1e200 used to overflow the QPs) and every
+  // bad coordinate, in code and in a file alike.
+  Scene scene = built_in_code();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  BodyDef fast{.name = "fast", .shape = ShapeId{1}, .material = MaterialId{0}};
+  fast.pose.position = {nan, nan, 0.1};
+  fast.velocity = {1e200, 0, 0};
+  Result<BodyId> id = scene.add_body(fast);
+  ASSERT_FALSE(id.ok());
+  ASSERT_EQ(id.diagnostics().size(), 3u);
+  EXPECT_EQ(id.diagnostics()[0].pointer, "/bodies/5/position/0");
+  EXPECT_EQ(id.diagnostics()[1].pointer, "/bodies/5/position/1");
+  EXPECT_EQ(id.diagnostics()[2].pointer, "/bodies/5/velocity/0");
+  Result<Scene> file = Scene::parse(R"({"materials": [{"name": "wood"}],
+    "shapes": [{"name": "cube", "type": "box", "half_extents": [0.1, 0.1, 0.1]}],
+    "bodies": [{"name": "fast", "shape": "cube", "material": "wood", "velocity": [1e200, 0, 0]}]})");
+  ASSERT_FALSE(file.ok());
+  EXPECT_EQ(file.diagnostics()[0].pointer, "/bodies/0/velocity/0");
+  EXPECT_EQ(file.diagnostics()[0].message, id.diagnostics()[2].message);
+  // A quaternion that is not unit is normalised, as a file's is; a zero one
+  // is no rotation, with the file's words.
+  BodyDef turned{.name = "turned", .shape = ShapeId{1}, .material = MaterialId{0}};
+  turned.pose = {{1.5, 1.5, 0.1}, Quat(2, 0, 0, 0)};
+  ASSERT_TRUE(scene.add_body(turned).ok());
+  BodyDef zero = turned;
+  zero.name = "zero";
+  zero.pose.orientation = Quat(0, 0, 0, 0);
+  Result<BodyId> none = scene.add_body(zero);
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.diagnostics()[0].pointer, "/bodies/6/orientation");  // where a file has it
+  Result<Scene> zero_file = Scene::parse(R"({"materials": [{"name": "wood"}],
+    "shapes": [{"name": "cube", "type": "box", "half_extents": [0.1, 0.1, 0.1]}],
+    "bodies": [{"name": "zero", "shape": "cube", "material": "wood", "orientation": [0, 0, 0, 0]}]})");
+  ASSERT_FALSE(zero_file.ok());
+  EXPECT_EQ(zero_file.diagnostics()[0].message, none.diagnostics()[0].message);
+  BodyDef strange = turned;
+  strange.name = "strange";
+  strange.kind = static_cast<BodyKind>(7);
+  EXPECT_THAT(scene.add_body(strange).error(), HasSubstr("/bodies/6/kind: must be one of dynamic"));
+}
+
+TEST(SceneBuild, AnEmptySceneIsNoSimulation) {
+  Result<Simulation> sim = Simulation::create(Scene());
+  ASSERT_FALSE(sim.ok());
+  EXPECT_THAT(sim.error(), HasSubstr("a scene needs at least one body"));
 }
 
 TEST(SceneBuild, KindsRefuseWhatTheyCannotHave) {

@@ -107,6 +107,39 @@ TEST(SimulationApi, WritesAreCheckedAsAScenesStartIs) {
   EXPECT_NEAR((sim.body(BodyId{2}).value().velocity - Vec3(0.5, 0, 0)).norm(), 0.0, 1e-15);
 }
 
+TEST(SimulationApi, ARestoreIsCheckedAsAWrittenStateIs) {
+  Simulation sim = simulation_of(column(2));
+  ASSERT_TRUE(sim.step(3).ok());
+  const std::uint64_t before = sim.state_hash();
+  const std::string good = sim.checkpoint();
+  // The floor moved to x = 1 (the first number of body 0's row), a time
+  // that is not finite.
+  std::string moved = good;
+  const size_t x = moved.find("\n0 ") + 3;
+  moved.replace(x, moved.find(' ', x) - x, "0x1p+0");
+  EXPECT_THAT(sim.restore(moved).error(), HasSubstr("checkpoint:/bodies/0: body 'floor' is static: the checkpoint moves it"));
+  std::string timeless = good;
+  const size_t time = timeless.find("time ");
+  timeless.replace(time, timeless.find('\n', time) - time, "time nan");
+  EXPECT_THAT(sim.restore(timeless).error(), HasSubstr("T finite"));
+  EXPECT_EQ(sim.state_hash(), before);
+  EXPECT_TRUE(sim.restore(good).ok());
+}
+
+TEST(SimulationApi, ARefusedResumeLeavesTheSimulationAsItWas) {
+  Simulation sim = simulation_of(column(2));
+  ASSERT_TRUE(sim.step(4).ok());
+  const std::string checkpoint = sim.checkpoint();
+  ASSERT_TRUE(sim.step(2).ok());
+  const std::uint64_t before = sim.state_hash();
+  EXPECT_FALSE(sim.resume_recording("/no/such/folder", checkpoint).ok());
+  EXPECT_EQ(sim.frame(), 6);
+  EXPECT_EQ(sim.state_hash(), before);
+  EXPECT_TRUE(sim.recorded_files().empty());
+  EXPECT_FALSE(sim.record("").ok());
+  EXPECT_THAT(sim.save_checkpoint("").error(), HasSubstr("no checkpoint file given"));
+}
+
 TEST(SimulationApi, ACheckpointRoundTripIsBitIdentical) {
   const Scene scene = column(3);
   Simulation a = simulation_of(scene);

@@ -36,7 +36,8 @@ Scene::Impl::Impl(const Impl& other)
 Scene::Scene() : Scene(std::filesystem::path(".")) {}
 Scene::Scene(const std::filesystem::path& base_dir) : impl_(std::make_unique<Impl>(base_dir)) {}
 Scene::~Scene() = default;
-Scene::Scene(const Scene& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Scene::Scene(const Scene& other)
+    : impl_(other.impl_ ? std::make_unique<Impl>(*other.impl_) : std::make_unique<Impl>(".")) {}
 Scene& Scene::operator=(const Scene& other) {
   if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
   return *this;

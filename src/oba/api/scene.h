@@ -12,7 +12,8 @@
 // diagnostics are placed where a scene file would have the value
 // ("/bodies/2/velocity/0: must be finite, got nan"); the scene is then as it
 // was before the call. A scene is a value: copies are independent, and each
-// Simulation starts from its own.
+// Simulation starts from its own. A moved-from scene may only be assigned
+// to, copied (as an empty scene) or destroyed.
 #pragma once
 
 #include <filesystem>

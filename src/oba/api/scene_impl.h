@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "oba/api/scene.h"
@@ -26,13 +27,18 @@ struct Scene::Impl {
   static Scene from_loaded(LoadedScene loaded, const std::filesystem::path& base_dir);
 
   // Runs one add of the builder with diagnostics of its own: its problems
-  // as the error (the builder leaves the world as it was), its warnings kept.
+  // as the error (the builder leaves the world as it was), or its id and its
+  // warnings kept.
   template <typename Add>
   auto checked(Add add) -> Result<decltype(add())> {
     diagnostics = scene::Diagnostics(builder.world().name);
     auto id = add();
-    warnings.insert(warnings.end(), diagnostics.warnings().begin(), diagnostics.warnings().end());
     if (!diagnostics.empty()) return diagnostics.to_error();
+    if constexpr (!std::is_same_v<decltype(id), Done>) {
+      // Every refusal is reported; an id that names nothing without one is a bug here.
+      if (!id.valid()) return Error{"refused without a reason (a bug of oba's: please report it)"};
+    }
+    warnings.insert(warnings.end(), diagnostics.warnings().begin(), diagnostics.warnings().end());
     return id;
   }
 

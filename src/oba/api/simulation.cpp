@@ -1,6 +1,6 @@
 #include "oba/api/simulation.h"
 
-#include <cmath>
+#include <exception>
 
 #include "oba/api/scene_impl.h"
 #include "oba/api/simulation_impl.h"
@@ -9,9 +9,10 @@
 namespace oba {
 namespace {
 
-bool finite(const BodyState& s) {
-  return s.position.allFinite() && s.orientation.coeffs().allFinite() && s.velocity.allFinite() &&
-         s.angular_velocity.allFinite();
+// A path given for a file to be written: not empty.
+Status check_path(const std::filesystem::path& path, const char* what) {
+  if (path.empty()) return Error{std::string("no ") + what + " given (an empty path)"};
+  return Done{};
 }
 
 BodyState state_of(const Body& b) { return BodyState{b.x, b.q, b.velocity(), b.angular_velocity()}; }
@@ -19,10 +20,7 @@ BodyState state_of(const Body& b) { return BodyState{b.x, b.q, b.velocity(), b.a
 }  // namespace
 
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-Simulation::~Simulation() {
-  // A simulation dropped without write_animation() still leaves its animation.
-  if (impl_ && impl_->outputs) (void)impl_->outputs->write_glb();
-}
+Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&& other) noexcept = default;
 Simulation& Simulation::operator=(Simulation&& other) noexcept = default;
 
@@ -31,12 +29,14 @@ Result<Simulation> Simulation::create(const Scene& scene) {
   scene::Diagnostics d(s.builder.world().name);
   scene::SceneBuilder builder = s.builder;
   builder.report_to(d);
+  if (builder.world().bodies.empty()) d.error("/bodies", "a scene needs at least one body");
   std::optional<World> world = builder.finish();
   if (!world) return d.to_error();
   return Simulation(std::make_unique<Impl>(std::move(*world)));
 }
 
 Status Simulation::record(const std::filesystem::path& dir, bool contacts) {
+  if (Status r = check_path(dir, "output folder"); !r) return r;
   if (impl_->outputs) return Error{"the simulation already records into " + impl_->outputs->dir().string()};
   Result<RunOutputs> created = RunOutputs::create(dir, impl_->world, FrameStats::kColumns, contacts);
   if (!created) return created.failure();
@@ -67,10 +67,20 @@ std::vector<std::filesystem::path> Simulation::recorded_files() const {
 Result<FrameStats> Simulation::step(int frames) {
   if (frames < 0) return Error{"the number of frames must be >= 0, got " + std::to_string(frames)};
   for (int i = 0; i < frames; ++i) {
-    impl_->last = impl_->loop->step();
+    try {
+      impl_->last = impl_->loop->step();
+    } catch (const std::exception& e) {
+      // A bug, not the user's input (which is checked before): said, not thrown across the API.
+      return Error{"frame " + std::to_string(impl_->world.frame + 1) + " failed: " + e.what()};
+    }
     if (impl_->outputs) {
-      if (Result<bool> r = impl_->outputs->add_frame(impl_->world, impl_->last.values(), impl_->loop->contacts()); !r)
+      if (Result<bool> r = impl_->outputs->add_frame(impl_->world, impl_->last.values(), impl_->loop->contacts()); !r) {
+        // The files hold the frames before this one; the recording ends so
+        // that no later frame leaves a gap in them.
+        (void)impl_->outputs->write_glb();
+        impl_->outputs.reset();
         return r.failure();
+      }
     }
   }
   return impl_->last;
@@ -124,29 +134,32 @@ std::vector<ContactPoint> Simulation::contacts() const {
 Status Simulation::set_bodies(std::span<const BodyState> states) {
   World& world = impl_->world;
   if (states.size() != world.bodies.size()) {
-    return Error{std::to_string(states.size()) + " states for " +
-                 std::to_string(world.bodies.size()) + " bodies"};
+    return Error{std::to_string(states.size()) + " states for " + std::to_string(world.bodies.size()) + " bodies"};
   }
+  // Every problem of every body, each at "/bodies/<i>/<field>", with the
+  // words of a scene's start.
+  scene::Diagnostics d(world.name);
   bool moves = false;
   for (size_t i = 0; i < states.size(); ++i) {
     const Body& b = world.bodies[i];
     const BodyState& s = states[i];
     const BodyState now = state_of(b);
-    const std::string which = "body '" + b.name + "'";
-    if (!finite(s)) return Error{which + ": its state must be finite"};
+    scene::ValueChecks v(d, scene::child_pointer("/bodies", i));
+    v.vec3("position", s.position, scene::Range::kCoordinate);
+    v.vec3("velocity", s.velocity, scene::Range::kSpeed);
+    v.vec3("angular_velocity", s.angular_velocity, scene::Range::kSpeed);
     const bool turned = s.orientation.coeffs() != now.orientation.coeffs();
     // Kept as given (a state read and written back keeps its bits), so it
     // must already be unit.
-    if (turned && std::abs(s.orientation.squaredNorm() - 1.0) > 1e-6) {
-      return Error{which + ": its orientation is not a unit quaternion"};
-    }
+    if (turned) v.report("orientation", scene::unit_quaternion_problem(s.orientation));
     const bool differs = s.position != now.position || turned || s.velocity != now.velocity ||
                          s.angular_velocity != now.angular_velocity;
     if (!b.is_dynamic() && differs) {
-      return Error{which + " is " + to_string(b.kind) + "; only dynamic bodies can be set"};
+      v.report("", "body '" + b.name + "' is " + to_string(b.kind) + "; only dynamic bodies can be set");
     }
     moves = moves || s.position != now.position || turned;
   }
+  if (!d.empty()) return d.to_error();
   const Checkpoint before = capture_checkpoint(world);
   for (size_t i = 0; i < states.size(); ++i) {
     Body& b = world.bodies[i];
@@ -159,6 +172,10 @@ Status Simulation::set_bodies(std::span<const BodyState> states) {
     if (s.orientation.coeffs() != now.orientation.coeffs()) b.q = s.orientation;
     if (s.velocity != now.velocity) b.p = b.mass * s.velocity;
     if (s.angular_velocity != now.angular_velocity) b.l = b.inertia_world() * s.angular_velocity;
+    if (!b.p.allFinite() || !b.l.allFinite()) {
+      (void)restore_checkpoint(before, world);
+      return Error{"body '" + b.name + "': its momentum overflows: the velocity is too large for its mass"};
+    }
   }
   if (moves) {
     if (Status r = impl_->refuse_overlaps(before); !r) return r;
@@ -181,10 +198,7 @@ Status Simulation::restore(std::string_view text) {
   if (!parsed) return Error{"not a checkpoint: " + parsed.error()};
   const Checkpoint& c = parsed.value();
   World& world = impl_->world;
-  if (c.bodies.size() != world.bodies.size()) {
-    return Error{"it has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
-                 std::to_string(world.bodies.size())};
-  }
+  if (Status r = impl_->check_checkpoint(c); !r) return r;
   // The files hold every frame once, in order: another frame would repeat or skip some.
   if (impl_->outputs && c.frame != world.frame) {
     return Error{"the simulation records into " + impl_->outputs->dir().string() +
@@ -204,14 +218,13 @@ Status Simulation::resume_recording(const std::filesystem::path& dir, std::strin
   Result<Checkpoint> parsed = parse_checkpoint(checkpoint);
   if (!parsed) return Error{"not a checkpoint: " + parsed.error()};
   const Checkpoint& c = parsed.value();
-  if (c.bodies.size() != impl_->world.bodies.size()) {
-    return Error{"it has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
-                 std::to_string(impl_->world.bodies.size())};
-  }
+  if (Status r = impl_->check_checkpoint(c); !r) return r;
   // The files up to the checkpoint are rewritten from those in `dir`, on
-  // the scene's start: RunOutputs::resume takes the world from there.
-  (void)restore_checkpoint(impl_->initial, impl_->world);
-  Result<RunOutputs> resumed = RunOutputs::resume(dir, c, impl_->world, FrameStats::kColumns);
+  // the scene's start (RunOutputs::resume takes the world from there), in a
+  // copy: refused, the simulation is as it was.
+  World start = impl_->world;
+  (void)restore_checkpoint(impl_->initial, start);
+  Result<RunOutputs> resumed = RunOutputs::resume(dir, c, start, FrameStats::kColumns);
   if (!resumed) return resumed.failure();
   impl_->outputs.emplace(std::move(resumed).value());
   impl_->records_contacts = c.contacts;
@@ -220,6 +233,7 @@ Status Simulation::resume_recording(const std::filesystem::path& dir, std::strin
 }
 
 Status Simulation::save_checkpoint(const std::filesystem::path& file) {
+  if (Status r = check_path(file, "checkpoint file"); !r) return r;
   if (Result<size_t> r = write_checkpoint(file, impl_->take_checkpoint()); !r) return r.failure();
   return Done{};
 }

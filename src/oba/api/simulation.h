@@ -10,7 +10,8 @@
 // Each frame is the paper's: positions by iterated QPs without overlap,
 // contact points, impulses, accelerations (docs/frame-loop.md); the same
 // scene and settings give bit-identical frames for any number of threads.
-// Nothing here throws for bad input: it comes back as an Error.
+// Nothing here throws for bad input: it comes back as an Error. A moved-from
+// simulation may only be assigned to or destroyed.
 #pragma once
 
 #include <cstdint>
@@ -80,8 +81,10 @@ class Simulation {
   std::vector<std::filesystem::path> recorded_files() const;
 
   // Advances `frames` frames (>= 0) and returns the statistics of the last
-  // (those of the current frame when `frames` is 0). Fails only when an
-  // output file cannot be written; the frames are then still taken.
+  // (those of the current frame when `frames` is 0). Fails when an output
+  // file cannot be written: that frame was taken, the recording ends there
+  // (its files hold the frames before it, animation.glb included) and no
+  // later frame is taken.
   Result<FrameStats> step(int frames = 1);
 
   int frame() const;    // frames completed
@@ -101,9 +104,11 @@ class Simulation {
   std::vector<ContactPoint> contacts() const;
 
   // Writes the state of every body (one per body, in id order). Checked as
-  // a scene's start is: finite numbers, unit quaternions (within 1e-6),
-  // static and animated bodies left as they are, and no two bodies
-  // overlapping; refused, nothing changes. A field equal to the body's
+  // a scene's start is: positions within ±1e6 m, velocities and angular
+  // velocities within ±1e5, unit quaternions (within 1e-6), static and
+  // animated bodies left as they are, and no two bodies overlapping beyond
+  // the overlap tolerance; every problem is in the error, each at
+  // "/bodies/<index>/<field>"; refused, nothing changes. A field equal to the body's
   // current value keeps its bits. The frame loop then starts again from the
   // new state, as a simulation started from it would.
   Status set_bodies(std::span<const BodyState> states);

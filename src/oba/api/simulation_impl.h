@@ -12,6 +12,7 @@
 
 #include "oba/api/simulation.h"
 #include "oba/scene/overlap_validation.h"
+#include "oba/scene/value_checks.h"
 #include "oba/io/checkpoint.h"
 #include "oba/io/run_outputs.h"
 #include "oba/sim/frame_loop.h"
@@ -24,6 +25,13 @@ struct Simulation::Impl {
 
   explicit Impl(World w) : world(std::move(w)), loop(std::make_unique<FrameLoop>(world)) {
     initial = capture_checkpoint(world);
+  }
+  // The frame loop holds a reference to `world`: the Impl stays where it is.
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  // A simulation that goes while recording still leaves its animation.
+  ~Impl() {
+    if (outputs) (void)outputs->write_glb();
   }
 
   bool has(BodyId id) const { return id.valid() && static_cast<size_t>(id.index) < world.bodies.size(); }
@@ -44,6 +52,37 @@ struct Simulation::Impl {
     (void)restore_checkpoint(c, world);
     loop->reset_caches();
     last = FrameStats{};
+  }
+
+  // What a checkpoint must be to be restored into this simulation, checked
+  // as a written state is: finite numbers, positions within ±1e6 m, unit
+  // quaternions, static bodies where they are. Every problem, each at
+  // "/bodies/<i>/<field>".
+  Status check_checkpoint(const Checkpoint& c) const {
+    scene::Diagnostics d("checkpoint");
+    if (c.bodies.size() != world.bodies.size()) {
+      d.error("/bodies", "it has " + std::to_string(c.bodies.size()) + " bodies, the simulation " +
+                             std::to_string(world.bodies.size()));
+      return d.to_error();
+    }
+    if (c.frame < 0) d.error("/frame", "must not be negative, got " + std::to_string(c.frame));
+    for (size_t i = 0; i < c.bodies.size(); ++i) {
+      const CheckpointBody& b = c.bodies[i];
+      scene::ValueChecks v(d, scene::child_pointer("/bodies", i));
+      v.vec3("position", b.x, scene::Range::kCoordinate);
+      v.report("orientation", scene::unit_quaternion_problem(b.q));
+      for (const auto& [key, value] : {std::pair{"momentum", b.p}, {"angular_momentum", b.l}, {"acceleration", b.a},
+                                       {"angular_acceleration", b.alpha}, {"path_velocity", b.kinematic_v},
+                                       {"path_angular_velocity", b.kinematic_omega}}) {
+        v.vec3(key, value, scene::Range::kAny);
+      }
+      const Body& now = world.bodies[i];
+      if (now.kind == BodyKind::kStatic && (b.x != now.x || b.q.coeffs() != now.q.coeffs())) {
+        v.report("", "body '" + now.name + "' is static: the checkpoint moves it");
+      }
+    }
+    if (!d.empty()) return d.to_error();
+    return Done{};
   }
 
   // After a write that moved bodies: the check of a scene's start

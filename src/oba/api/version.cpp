@@ -1,5 +1,7 @@
 #include "oba/api/version.h"
 
+#include "oba/api/git_commit.h"  // generated at build time (cmake/git_commit.cmake)
+
 namespace oba {
 
 const char* version() { return OBA_VERSION_STRING; }

@@ -158,7 +158,8 @@ Result<Checkpoint> parse_checkpoint(std::string_view text) {
   {
     const std::string s(line.substr(5));
     size_t pos = 0;
-    if (!number(s, pos, c.time) || pos != s.size()) return lines.error("expected 'time T'");
+    if (!number(s, pos, c.time) || pos != s.size() || !std::isfinite(c.time))
+      return lines.error("expected 'time T' with T finite");
   }
   if (!lines.next(line) || !keyed_int(line, "bodies", count) || count > 100000)
     return lines.error("expected 'bodies N' with N at most 100000");

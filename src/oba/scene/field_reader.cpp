@@ -136,14 +136,11 @@ std::optional<Quat> read_orientation(const Json& value, std::string_view pointer
       }
     }
     if (!ok) return std::nullopt;
-    // stableNorm: a quaternion of tiny but non-zero components is still a rotation.
-    const double norm = wxyz.stableNorm();
-    if (!(norm > 0.0) || !std::isfinite(norm)) {
-      d.error(pointer, "a quaternion must not be zero: it has no rotation to normalise to");
+    if (const std::string problem = zero_quaternion_problem(wxyz); !problem.empty()) {
+      d.error(pointer, problem);
       return std::nullopt;
     }
-    wxyz /= norm;
-    return Quat(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
+    return normalised_orientation(wxyz);
   }
   if (value.is_object()) {
     ObjectReader r(value, std::string(pointer), d, {"axis", "degrees", "radians"});

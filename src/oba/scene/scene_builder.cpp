@@ -5,58 +5,14 @@
 #include <numbers>
 
 #include "oba/scene/overlap_validation.h"
+#include "oba/scene/scene_loader.h"
 #include "oba/scene/shape_builder.h"
-#include "oba/scene/value_range.h"
+#include "oba/scene/value_checks.h"
 
 namespace oba::scene {
 namespace {
 
-// Checks that report at `pointer` and say whether the value was fine.
-class Checks {
- public:
-  Checks(Diagnostics& d, std::string pointer) : d_(d), pointer_(std::move(pointer)) {}
-
-  bool number(std::string_view key, double v, Range range) { return report(key, range_problem(v, range)); }
-  bool vec3(std::string_view key, const Vec3& v, Range range) {
-    for (size_t i = 0; i < 3; ++i) {
-      const std::string problem = range_problem(v[static_cast<int>(i)], range);
-      if (!problem.empty()) {
-        d_.error(child_pointer(child_pointer(pointer_, key), i), problem);
-        return ok_ = false;
-      }
-    }
-    return true;
-  }
-  bool integer(std::string_view key, int v, int min, int max) {
-    if (v >= min && v <= max) return true;
-    return report(key, "must be an integer between " + std::to_string(min) + " and " + std::to_string(max) +
-                           ", got " + std::to_string(v));
-  }
-  bool unit_quaternion(std::string_view key, const Quat& q) {
-    const double norm = q.norm();
-    if (std::isfinite(norm) && std::abs(norm - 1.0) <= 1e-6) return true;
-    return report(key, "must be a unit quaternion [w, x, y, z], got one of norm " + format_number(norm));
-  }
-  bool pose(const Pose& pose) {
-    const bool position = vec3("position", pose.position, Range::kCoordinate);
-    return unit_quaternion("orientation", pose.orientation) && position;
-  }
-  // Reports `problem` (when not empty) at the member `key` ("" for the entry itself).
-  bool report(std::string_view key, const std::string& problem) {
-    if (problem.empty()) return true;
-    d_.error(key.empty() ? pointer_ : child_pointer(pointer_, key), problem);
-    return ok_ = false;
-  }
-
-  const std::string& pointer() const { return pointer_; }
-  std::string pointer(std::string_view key) const { return child_pointer(pointer_, key); }
-  bool ok() const { return ok_; }
-
- private:
-  Diagnostics& d_;
-  std::string pointer_;
-  bool ok_ = true;
-};
+using Checks = ValueChecks;
 
 template <typename T>
 bool in_list(Id<T> id, size_t size) {
@@ -83,6 +39,9 @@ void SceneBuilder::set_settings(const SimulationSettings& s, const std::string& 
   c.integer("frames", s.frames, 0, INT_MAX);
   const SolverSettings& v = s.solver;
   Checks o(*d_, child_pointer(pointer, "solver"));
+  if (v.objective != PositionObjective::kDiameterWeighted && v.objective != PositionObjective::kMassWeighted) {
+    o.report("objective", "must be one of diameter, mass");
+  }
   o.number("close_distance", v.close_distance, Range::kPositive);
   o.number("slab_width", v.slab_width, Range::kPositive);
   if (o.number("rotation_bound", v.rotation_bound, Range::kPositive) && v.rotation_bound > std::numbers::pi) {
@@ -126,32 +85,39 @@ ShapeId SceneBuilder::add_shape(const ShapeDef& def, const std::string& pointer,
   return ShapeId{static_cast<int>(world_.shapes.size()) - 1};
 }
 
-PathId SceneBuilder::add_path(const PathDef& def, const std::string& pointer) {
+PathId SceneBuilder::add_path(const PathDef& given, const std::string& pointer) {
   Checks c(*d_, pointer);
+  PathDef def = given;
   bool ok = c.report(def.keys.empty() ? "keyframes" : "", def.keys.empty() ? "a path needs at least one keyframe" : "");
+  if (def.interpolation != Interpolation::kLinear && def.interpolation != Interpolation::kCatmullRom) {
+    ok = c.report("interpolation", "must be one of linear, catmull-rom");
+  }
   for (size_t i = 0; i < def.keys.size(); ++i) {
     Checks k(*d_, child_pointer(c.pointer("keyframes"), i));
-    const Keyframe& key = def.keys[i];
+    Keyframe& key = def.keys[i];
     if (k.number("time", key.time, Range::kAny) && i > 0 && !(key.time > def.keys[i - 1].time)) {
       k.report("time", "keyframe times must increase: got " + format_number(key.time) + " after " +
                            format_number(def.keys[i - 1].time));
     }
-    k.pose(key.pose);
+    if (const std::optional<Pose> pose = k.pose(key.pose)) key.pose = *pose;
     ok = k.ok() && ok;
   }
   if (!ok) return {};
-  paths_.push_back(def);
+  paths_.push_back(std::move(def));
   return PathId{static_cast<int>(paths_.size()) - 1};
 }
 
-bool SceneBuilder::accept_body(const BodyDef& def, const std::string& pointer) {
+bool SceneBuilder::accept_body(BodyDef& def, const std::string& pointer) {
   Checks c(*d_, pointer);
+  if (world_.bodies.size() >= static_cast<size_t>(kMaxSceneBodies)) {
+    return c.report("", "the scene would have more than " + std::to_string(kMaxSceneBodies) + " bodies");
+  }
   if (!in_list(def.shape, world_.shapes.size())) c.report("shape", "names no shape of the scene");
   if (!in_list(def.material, world_.materials.size())) c.report("material", "names no material of the scene");
   c.vec3("color", def.color, Range::kUnit);
-  c.pose(def.pose);
-  c.vec3("velocity", def.velocity, Range::kAny);
-  c.vec3("angular_velocity", def.angular_velocity, Range::kAny);
+  if (const std::optional<Pose> pose = c.pose(def.pose)) def.pose = *pose;
+  c.vec3("velocity", def.velocity, Range::kSpeed);
+  c.vec3("angular_velocity", def.angular_velocity, Range::kSpeed);
   const bool moving = !def.velocity.isZero(0.0) || !def.angular_velocity.isZero(0.0);
   switch (def.kind) {
     case BodyKind::kDynamic:
@@ -173,6 +139,8 @@ bool SceneBuilder::accept_body(const BodyDef& def, const std::string& pointer) {
         c.report("", "an animated body takes its pose and velocity from its path");
       }
       break;
+    default:
+      c.report("kind", "must be one of dynamic, static, animated");
   }
   if (body_names_.contains(def.name)) c.report("name", "duplicate body name '" + def.name + "'");
   return c.ok();

@@ -62,7 +62,8 @@ class SceneBuilder {
 
  private:
   bool accept_material(const Material& m, const std::string& pointer);
-  bool accept_body(const BodyDef& def, const std::string& pointer);
+  // Checks `def`, its orientation normalised in place.
+  bool accept_body(BodyDef& def, const std::string& pointer);
   // The state of `body` from the pose of its shape's own frame (or its path).
   void place(Body& body, const BodyDef& def);
 

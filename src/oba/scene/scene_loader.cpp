@@ -253,8 +253,8 @@ class SceneReader {
     b.color = r.vec3_or("color", b.color, Range::kUnit);
     b.pose.position = r.vec3_or("position", Vec3::Zero(), Range::kCoordinate);
     b.pose.orientation = r.orientation_or("orientation", Quat::Identity());
-    b.velocity = r.vec3_or("velocity", Vec3::Zero(), Range::kAny);
-    b.angular_velocity = r.vec3_or("angular_velocity", Vec3::Zero(), Range::kAny);
+    b.velocity = r.vec3_or("velocity", Vec3::Zero(), Range::kSpeed);
+    b.angular_velocity = r.vec3_or("angular_velocity", Vec3::Zero(), Range::kSpeed);
 
     // What each kind of body may not have, and why.
     const auto refuse = [&](std::string_view key, const std::string& why) {

@@ -9,7 +9,7 @@
 #include "oba/scene/mesh_part.h"
 #include "oba/scene/obj_file.h"
 #include "oba/scene/stl_file.h"
-#include "oba/scene/value_range.h"
+#include "oba/scene/value_checks.h"
 
 namespace oba::scene {
 namespace {
@@ -18,29 +18,6 @@ namespace {
 // convex: beyond the rounding of a convex mesh's written coordinates, and
 // small against the mass a real hollow adds.
 constexpr double kNonConvexTolerance = 1e-3;
-
-// Reports `problem` at `pointer` when there is one; true when there is none.
-bool accept(const std::string& problem, const std::string& pointer, Diagnostics& d) {
-  if (!problem.empty()) d.error(pointer, problem);
-  return problem.empty();
-}
-
-// A coordinate problem of a Vec3 field is reported at the coordinate's own
-// pointer, as the JSON reader reports it ("half_extents/2").
-bool accept_vec3(const Vec3& v, Range range, const std::string& pointer, Diagnostics& d) {
-  for (size_t i = 0; i < 3; ++i) {
-    if (!accept(range_problem(v[static_cast<int>(i)], range), child_pointer(pointer, i), d)) return false;
-  }
-  return true;
-}
-
-bool accept_pose(const Pose& pose, const std::string& pointer, Diagnostics& d) {
-  const bool position = accept_vec3(pose.position, Range::kCoordinate, child_pointer(pointer, "position"), d);
-  const double norm = pose.orientation.norm();
-  const bool unit = std::isfinite(norm) && std::abs(norm - 1.0) <= 1e-6;
-  if (!unit) d.error(child_pointer(pointer, "orientation"), "must be a unit quaternion, got norm " + format_number(norm));
-  return position && unit;
-}
 
 // The hull of `points`, placed by `pose`; reports why not at `pointer`.
 bool add_hull(const std::vector<Vec3>& points, const Pose& pose, const std::string& pointer,
@@ -83,12 +60,12 @@ void warn_if_not_convex(const MeshPart& part, double scale, const ConvexPart& hu
 }
 
 // The parts of a mesh file (an OBJ or an STL file).
-bool add_mesh_parts(const PartDef& def, const std::string& pointer, const std::filesystem::path& base_dir,
-                    Diagnostics& d, std::vector<ConvexPart>& parts) {
+bool add_mesh_parts(const PartDef& def, const Pose& pose, const std::string& pointer,
+                    const std::filesystem::path& base_dir, Diagnostics& d, std::vector<ConvexPart>& parts) {
   const std::string file_pointer = child_pointer(pointer, "file");
   const std::string scale_pointer = child_pointer(pointer, "scale");
   const bool stl = def.kind == PartDef::Kind::kStl;
-  const bool scale_ok = accept(range_problem(def.scale, Range::kPositive), scale_pointer, d);
+  const bool scale_ok = ValueChecks(d, pointer).number("scale", def.scale, Range::kPositive);
   if (def.file.empty()) {
     d.error(file_pointer, std::string("must name an ") + (stl ? "STL" : "OBJ") + " file, got \"\"");
     return false;
@@ -120,7 +97,7 @@ bool add_mesh_parts(const PartDef& def, const std::string& pointer, const std::f
       ok = false;
       continue;
     }
-    if (add_hull(part.points, def.pose, file_pointer, what, d, parts)) {
+    if (add_hull(part.points, pose, file_pointer, what, d, parts)) {
       warn_if_not_convex(part, def.scale, parts.back(), file_pointer, label, d);
     } else {
       ok = false;
@@ -132,54 +109,49 @@ bool add_mesh_parts(const PartDef& def, const std::string& pointer, const std::f
 // Builds one part of a shape into `parts` (a mesh file may add several).
 bool add_part(const PartDef& def, const std::string& pointer, const std::filesystem::path& base_dir, Diagnostics& d,
               std::vector<ConvexPart>& parts) {
-  if (!accept_pose(def.pose, pointer, d)) return false;
+  ValueChecks c(d, pointer);
+  const std::optional<Pose> pose = c.pose(def.pose);
   switch (def.kind) {
     case PartDef::Kind::kBox: {
-      const std::string at = child_pointer(pointer, "half_extents");
-      if (!accept_vec3(def.half_extents, Range::kLength, at, d)) return false;
+      if (!c.vec3("half_extents", def.half_extents, Range::kLength) || !pose) return false;
       const Vec3& h = def.half_extents;
       std::vector<Vec3> corners;
       for (int i = 0; i < 8; ++i) {
         corners.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(), (i & 4) ? h.z() : -h.z());
       }
-      return add_hull(corners, def.pose, at, "", d, parts);
+      return add_hull(corners, *pose, c.pointer("half_extents"), "", d, parts);
     }
     case PartDef::Kind::kPrism: {
-      bool ok = def.sides >= 3 && def.sides <= 1000;
-      if (!ok) d.error(child_pointer(pointer, "sides"), "must be an integer between 3 and 1000, got " + std::to_string(def.sides));
-      ok = accept(range_problem(def.radius, Range::kLength), child_pointer(pointer, "radius"), d) && ok;
-      ok = accept(range_problem(def.half_height, Range::kLength), child_pointer(pointer, "half_height"), d) && ok;
-      if (!ok) return false;
+      c.integer("sides", def.sides, 3, 1000);
+      c.number("radius", def.radius, Range::kLength);
+      c.number("half_height", def.half_height, Range::kLength);
+      if (!c.ok()) return false;
       std::vector<Vec3> corners;
       for (int i = 0; i < def.sides; ++i) {
         const double angle = 2.0 * std::numbers::pi * i / def.sides;
         corners.emplace_back(def.radius * std::cos(angle), def.radius * std::sin(angle), -def.half_height);
         corners.emplace_back(def.radius * std::cos(angle), def.radius * std::sin(angle), def.half_height);
       }
-      return add_hull(corners, def.pose, pointer, "", d, parts);
+      return add_hull(corners, *pose, pointer, "", d, parts);
     }
     case PartDef::Kind::kSphere:
-      if (!accept(range_problem(def.radius, Range::kLength), child_pointer(pointer, "radius"), d)) return false;
-      parts.push_back(ConvexPart::make_sphere(def.pose.position, def.radius));
+      if (!c.number("radius", def.radius, Range::kLength) || !pose) return false;
+      parts.push_back(ConvexPart::make_sphere(pose->position, def.radius));
       return true;
     case PartDef::Kind::kHull: {
-      const std::string at = child_pointer(pointer, "points");
       if (def.points.size() > static_cast<size_t>(kMaxHullPoints)) {
-        d.error(at, std::to_string(def.points.size()) + " points is more than the " + std::to_string(kMaxHullPoints) +
-                        " a convex part may have");
-        return false;
+        return c.report("points", std::to_string(def.points.size()) + " points is more than the " +
+                                      std::to_string(kMaxHullPoints) + " a convex part may have");
       }
-      bool ok = true;
-      for (size_t i = 0; i < def.points.size(); ++i) {
-        ok = accept_vec3(def.points[i], Range::kCoordinate, child_pointer(at, i), d) && ok;
-      }
-      return ok && add_hull(def.points, def.pose, at, "", d, parts);
+      ValueChecks points(d, c.pointer("points"));
+      for (size_t i = 0; i < def.points.size(); ++i) points.vec3(std::to_string(i), def.points[i], Range::kCoordinate);
+      return points.ok() && c.ok() && add_hull(def.points, *pose, c.pointer("points"), "", d, parts);
     }
     case PartDef::Kind::kObj:
     case PartDef::Kind::kStl:
-      return add_mesh_parts(def, pointer, base_dir, d, parts);
+      return c.ok() && add_mesh_parts(def, *pose, pointer, base_dir, d, parts);
   }
-  return false;
+  return c.report("kind", "must be one of box, prism, sphere, hull, obj, stl");
 }
 
 // The number of polyhedra inclusion–exclusion would intersect, counted up
@@ -229,7 +201,10 @@ std::optional<Shape> build_shape(const ShapeDef& def, const std::string& pointer
   std::vector<ConvexPart> parts;
   bool ok = true;
   for (size_t i = 0; i < def.parts.size(); ++i) {
-    const std::string& at = i < part_pointers.size() ? part_pointers[i] : child_pointer(child_pointer(pointer, "parts"), i);
+    // A shape of one part is written in a file as that part: its problems are the shape's.
+    const std::string at = i < part_pointers.size() ? part_pointers[i]
+                           : def.parts.size() == 1 ? pointer
+                                                   : child_pointer(child_pointer(pointer, "parts"), i);
     ok = add_part(def.parts[i], at, base_dir, d, parts) && ok;
   }
   if (!ok) return std::nullopt;

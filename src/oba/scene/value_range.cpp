@@ -31,16 +31,30 @@ std::string range_problem(double v, Range range) {
       return std::abs(v) <= kMaxLength
                  ? std::string()
                  : "must lie within ±" + format_number(kMaxLength) + " m, got " + format_number(v);
+    case Range::kSpeed:
+      return std::abs(v) <= kMaxSpeed ? std::string()
+                                      : "must lie within ±" + format_number(kMaxSpeed) + ", got " + format_number(v);
   }
   return {};
 }
 
-std::string range_problem(const Vec3& v, Range range) {
-  for (int i = 0; i < 3; ++i) {
-    const std::string problem = range_problem(v[i], range);
-    if (!problem.empty()) return std::to_string(i) + ": " + problem;
-  }
-  return {};
+std::string zero_quaternion_problem(const Eigen::Vector4d& wxyz) {
+  // stableNorm: a quaternion of tiny but non-zero components is still a rotation.
+  const double norm = wxyz.stableNorm();
+  if (norm > 0.0 && std::isfinite(norm)) return {};
+  return "a quaternion must not be zero: it has no rotation to normalise to";
+}
+
+Quat normalised_orientation(const Eigen::Vector4d& wxyz) {
+  const Eigen::Vector4d unit = wxyz / wxyz.stableNorm();
+  return Quat(unit[0], unit[1], unit[2], unit[3]);
+}
+
+std::string unit_quaternion_problem(const Quat& q) {
+  if (!q.coeffs().allFinite()) return "is not a unit quaternion [w, x, y, z]: it is not finite";
+  const double norm = q.norm();
+  if (std::abs(norm - 1.0) <= 1e-6) return {};
+  return "is not a unit quaternion [w, x, y, z] within 1e-6: its norm is " + format_number(norm);
 }
 
 }  // namespace oba::scene
