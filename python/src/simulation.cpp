@@ -52,7 +52,7 @@ void check(const Status& status, const std::string& what) {
 class PySimulation {
  public:
   PySimulation(const Scene& scene, std::optional<std::filesystem::path> out, bool contacts)
-      : sim_(created(scene)), initial_(sim_.checkpoint()), settings_(scene.scene.settings()) {
+      : sim_(created(scene)), settings_(scene.scene.settings()) {
     if (out) {
       if (Status r = sim_.record(*out, contacts); !r.ok()) throw OutputError(r.error());
       out_ = *out;
@@ -164,7 +164,7 @@ class PySimulation {
 
   void reset() {
     Busy busy(*this);
-    check(sim_.restore(initial_), "reset");
+    check(sim_.reset(), "reset");
     history_.clear();
   }
 
@@ -266,7 +266,6 @@ class PySimulation {
   }
 
   Simulation sim_;
-  std::string initial_;  // the checkpoint of the start, for reset()
   SimulationSettings settings_;
   std::optional<std::filesystem::path> out_;
   std::vector<std::filesystem::path> files_;

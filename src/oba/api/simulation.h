@@ -48,8 +48,9 @@ struct ContactPoint {
 
 class Simulation {
  public:
-  // A run of `scene` from its start: refused when two bodies overlap at the
-  // start (deeper than the contact tolerance), naming them, as the loader
+  // A run of `scene` from its start: refused when the scene has no body, or
+  // when two bodies overlap at the start deeper than the overlap tolerance
+  // times the smaller diameter, naming them and the depth, as the loader
   // refuses such a file. The first frame's accelerations come from the
   // contacts at the start.
   static Result<Simulation> create(const Scene& scene);
