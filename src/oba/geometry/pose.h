@@ -6,8 +6,8 @@
 namespace oba {
 
 struct Pose {
-  Vec3 position = Vec3::Zero();
-  Quat orientation = Quat::Identity();
+  Vec3 position = Vec3::Zero();         // x, m
+  Quat orientation = Quat::Identity();  // R, a unit quaternion
 
   Vec3 apply(const Vec3& local) const { return orientation * local + position; }
   Vec3 rotate(const Vec3& local) const { return orientation * local; }

@@ -11,7 +11,7 @@
 namespace oba {
 
 struct Keyframe {
-  double time = 0.0;
+  double time = 0.0;  // s, finite
   Pose pose;
 };
 

@@ -6,10 +6,10 @@
 namespace oba {
 
 struct Material {
-  std::string name{};
-  double friction = 0.3;     // Coulomb coefficient μ of equation (14)
-  double restitution = 0.3;  // coefficient ε of the bounce rule (20)
-  double density = 800.0;    // kg/m³ (the paper's wood, section 4)
+  std::string name{};        // a label (a scene file refers to materials by it)
+  double friction = 0.3;     // Coulomb coefficient μ of equation (14), >= 0
+  double restitution = 0.3;  // coefficient ε of the bounce rule (20), in [0, 1]
+  double density = 800.0;    // kg/m³, > 0 (the paper's wood, section 4)
 };
 
 // Two materials in contact combine by the geometric mean for friction (a
