@@ -7,7 +7,7 @@
 // simulation started from it would (accelerations from its contacts, no warm
 // start), so what follows a write depends on the state alone. Writing a full
 // State goes on as `oba run --resume` from that checkpoint.
-#include "oba/api/simulation.h"
+#include "oba/api/simulation_impl.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -150,14 +150,12 @@ class PySimulation {
   // alike (api/simulation.h).
   Checkpoint state() {
     check_idle();
-    Result<Checkpoint> c = parse_checkpoint(sim_.checkpoint());
-    if (!c.ok()) throw py::value_error("state: " + c.error());
-    return std::move(c).value();
+    return Simulation::Impl::of(sim_).take_checkpoint();
   }
 
   void set_state(const Checkpoint& c) {
     Busy busy(*this);
-    check(sim_.restore(format_checkpoint(c)), "state");
+    check(Simulation::Impl::of(sim_).restore(c), "state");
     // The frames after the state's are no longer this run's.
     while (!history_.empty() && frame_of(history_.back()) > c.frame) history_.pop_back();
   }

@@ -105,7 +105,7 @@ int run(const RunOptions& opt) {
   if (!created.ok()) return fail(created.error(), kExitBadInput);
   Simulation& sim = created.value();
   if (checkpoint) {
-    if (Status r = sim.resume_recording(out, format_checkpoint(*checkpoint)); !r.ok())
+    if (Status r = Simulation::Impl::of(sim).resume_recording(out, *checkpoint); !r.ok())
       return fail("resume " + out.string(), r.error(), kExitBadInput);
   } else if (Status r = sim.record(out, contacts); !r.ok()) {
     return fail(r.error(), kExitFailure);
@@ -141,13 +141,12 @@ int run(const RunOptions& opt) {
     // outputs always reach at least its frame; taking it drops the warm
     // starts, as the resumed run starts without them.
     if (checkpoint_every > 0 && done % checkpoint_every == 0 && done < frames) {
-      Result<Checkpoint> cp = parse_checkpoint(sim.checkpoint());
-      if (!cp.ok()) return fail("checkpoint", cp.error(), kExitFailure);
-      cp.value().scene = scene_abs;
-      cp.value().frames_total = frames;
-      cp.value().checkpoint_every = checkpoint_every;
-      cp.value().contacts = contacts;
-      if (auto r = write_checkpoint(out / kCheckpointFile, cp.value()); !r.ok())
+      Checkpoint cp = Simulation::Impl::of(sim).take_checkpoint();
+      cp.scene = scene_abs;
+      cp.frames_total = frames;
+      cp.checkpoint_every = checkpoint_every;
+      cp.contacts = contacts;
+      if (auto r = write_checkpoint(out / kCheckpointFile, cp); !r.ok())
         return fail("checkpoint", r.error(), kExitFailure);
     }
     progress.update(done);

@@ -17,6 +17,12 @@ Status check_path(const std::filesystem::path& path, const char* what) {
 
 BodyState state_of(const Body& b) { return BodyState{b.x, b.q, b.velocity(), b.angular_velocity()}; }
 
+Result<Checkpoint> parsed_checkpoint(std::string_view text) {
+  Result<Checkpoint> parsed = parse_checkpoint(text);
+  if (!parsed) return Error{"not a checkpoint: " + parsed.error()};
+  return parsed;
+}
+
 }  // namespace
 
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -37,7 +43,7 @@ Result<Simulation> Simulation::create(const Scene& scene) {
 
 Status Simulation::record(const std::filesystem::path& dir, bool contacts) {
   if (Status r = check_path(dir, "output folder"); !r) return r;
-  if (impl_->outputs) return Error{"the simulation already records into " + impl_->outputs->dir().string()};
+  if (Status r = impl_->not_recording(); !r) return r;
   Result<RunOutputs> created = RunOutputs::create(dir, impl_->world, FrameStats::kColumns, contacts);
   if (!created) return created.failure();
   impl_->outputs.emplace(std::move(created).value());
@@ -139,11 +145,12 @@ Status Simulation::set_bodies(std::span<const BodyState> states) {
   // Every problem of every body, each at "/bodies/<i>/<field>", with the
   // words of a scene's start.
   scene::Diagnostics d(world.name);
+  const std::vector<BodyState> current = bodies();
   bool moves = false;
   for (size_t i = 0; i < states.size(); ++i) {
     const Body& b = world.bodies[i];
     const BodyState& s = states[i];
-    const BodyState now = state_of(b);
+    const BodyState& now = current[i];
     scene::ValueChecks v(d, scene::child_pointer("/bodies", i));
     v.vec3("position", s.position, scene::Range::kCoordinate);
     v.vec3("velocity", s.velocity, scene::Range::kSpeed);
@@ -165,7 +172,7 @@ Status Simulation::set_bodies(std::span<const BodyState> states) {
     Body& b = world.bodies[i];
     if (!b.is_dynamic()) continue;
     const BodyState& s = states[i];
-    const BodyState now = state_of(b);
+    const BodyState& now = current[i];
     // Each field that changed, the pose before the momenta: l = I_world ω
     // takes the new orientation.
     if (s.position != now.position) b.x = s.position;
@@ -194,42 +201,15 @@ Status Simulation::set_body(BodyId id, const BodyState& state) {
 std::string Simulation::checkpoint() { return format_checkpoint(impl_->take_checkpoint()); }
 
 Status Simulation::restore(std::string_view text) {
-  Result<Checkpoint> parsed = parse_checkpoint(text);
-  if (!parsed) return Error{"not a checkpoint: " + parsed.error()};
-  const Checkpoint& c = parsed.value();
-  World& world = impl_->world;
-  if (Status r = impl_->check_checkpoint(c); !r) return r;
-  // The files hold every frame once, in order: another frame would repeat or skip some.
-  if (impl_->outputs && c.frame != world.frame) {
-    return Error{"the simulation records into " + impl_->outputs->dir().string() +
-                 ", which cannot go from frame " + std::to_string(world.frame) + " to frame " +
-                 std::to_string(c.frame) + "; only the state of frame " + std::to_string(world.frame) +
-                 " can be restored"};
-  }
-  const Checkpoint before = capture_checkpoint(world);
-  (void)restore_checkpoint(c, world);
-  if (Status r = impl_->refuse_overlaps(before); !r) return r;
-  impl_->restart_from(c);
-  return Done{};
+  Result<Checkpoint> c = parsed_checkpoint(text);
+  if (!c) return c.failure();
+  return impl_->restore(c.value());
 }
 
 Status Simulation::resume_recording(const std::filesystem::path& dir, std::string_view checkpoint) {
-  if (impl_->outputs) return Error{"the simulation already records into " + impl_->outputs->dir().string()};
-  Result<Checkpoint> parsed = parse_checkpoint(checkpoint);
-  if (!parsed) return Error{"not a checkpoint: " + parsed.error()};
-  const Checkpoint& c = parsed.value();
-  if (Status r = impl_->check_checkpoint(c); !r) return r;
-  // The files up to the checkpoint are rewritten from those in `dir`, on
-  // the scene's start (RunOutputs::resume takes the world from there), in a
-  // copy: refused, the simulation is as it was.
-  World start = impl_->world;
-  (void)restore_checkpoint(impl_->initial, start);
-  Result<RunOutputs> resumed = RunOutputs::resume(dir, c, start, FrameStats::kColumns);
-  if (!resumed) return resumed.failure();
-  impl_->outputs.emplace(std::move(resumed).value());
-  impl_->records_contacts = c.contacts;
-  impl_->restart_from(c);
-  return Done{};
+  Result<Checkpoint> c = parsed_checkpoint(checkpoint);
+  if (!c) return c.failure();
+  return impl_->resume_recording(dir, c.value());
 }
 
 Status Simulation::save_checkpoint(const std::filesystem::path& file) {
@@ -241,9 +221,9 @@ Status Simulation::save_checkpoint(const std::filesystem::path& file) {
 Status Simulation::load_checkpoint(const std::filesystem::path& file) {
   Result<Checkpoint> c = read_checkpoint(file);
   if (!c) return c.failure();
-  return restore(format_checkpoint(c.value()));
+  return impl_->restore(c.value());
 }
 
-Status Simulation::reset() { return restore(format_checkpoint(impl_->initial)); }
+Status Simulation::reset() { return impl_->restore(impl_->initial); }
 
 }  // namespace oba

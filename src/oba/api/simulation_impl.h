@@ -4,6 +4,7 @@
 // through it), a program embedding oba does not.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -99,6 +100,48 @@ struct Simulation::Impl {
       << " overlapping pair" << (overlaps.size() == 1 ? "" : "s") << "); the state is unchanged";
     (void)restore_checkpoint(before, world);
     return Error{m.str()};
+  }
+
+  // Puts `c`'s state in, checked (check_checkpoint, the overlaps), and
+  // starts the frame loop again from it: Simulation::restore,
+  // load_checkpoint and reset, and the Python package's state.
+  Status restore(const Checkpoint& c) {
+    if (Status r = check_checkpoint(c); !r) return r;
+    // The files hold every frame once, in order: another frame would repeat or skip some.
+    if (outputs && c.frame != world.frame) {
+      return Error{"the simulation records into " + outputs->dir().string() + ", which cannot go from frame " +
+                   std::to_string(world.frame) + " to frame " + std::to_string(c.frame) +
+                   "; only the state of frame " + std::to_string(world.frame) + " can be restored"};
+    }
+    const Checkpoint before = capture_checkpoint(world);
+    (void)restore_checkpoint(c, world);
+    if (Status r = refuse_overlaps(before); !r) return r;
+    restart_from(c);
+    return Done{};
+  }
+
+  // Simulation::resume_recording of a parsed checkpoint (`oba run --resume`
+  // has it parsed already).
+  Status resume_recording(const std::filesystem::path& dir, const Checkpoint& c) {
+    if (Status r = not_recording(); !r) return r;
+    if (Status r = check_checkpoint(c); !r) return r;
+    // The files up to the checkpoint are rewritten from those in `dir`, on
+    // the scene's start (RunOutputs::resume takes the world from there), in
+    // a copy: refused, the simulation is as it was.
+    World start = world;
+    (void)restore_checkpoint(initial, start);
+    Result<RunOutputs> resumed = RunOutputs::resume(dir, c, start, FrameStats::kColumns);
+    if (!resumed) return resumed.failure();
+    outputs.emplace(std::move(resumed).value());
+    records_contacts = c.contacts;
+    restart_from(c);
+    return Done{};
+  }
+
+  // Refuses a second recording.
+  Status not_recording() const {
+    if (outputs) return Error{"the simulation already records into " + outputs->dir().string()};
+    return Done{};
   }
 
   // The state now; the warm starts are dropped, as `oba run

@@ -12,8 +12,6 @@
 namespace oba::scene {
 namespace {
 
-using Checks = ValueChecks;
-
 template <typename T>
 bool in_list(Id<T> id, size_t size) {
   return id.valid() && static_cast<size_t>(id.index) < size;
@@ -33,12 +31,12 @@ SceneBuilder::SceneBuilder(Diagnostics& diagnostics, std::filesystem::path base_
 }
 
 void SceneBuilder::set_settings(const SimulationSettings& s, const std::string& pointer) {
-  Checks c(*d_, pointer);
+  ValueChecks c(*d_, pointer);
   c.vec3("gravity", s.gravity, Range::kAny);
   c.number("frame_time", s.frame_time, Range::kPositive);
   c.integer("frames", s.frames, 0, INT_MAX);
   const SolverSettings& v = s.solver;
-  Checks o(*d_, child_pointer(pointer, "solver"));
+  ValueChecks o(*d_, child_pointer(pointer, "solver"));
   if (v.objective != PositionObjective::kDiameterWeighted && v.objective != PositionObjective::kMassWeighted) {
     o.report("objective", "must be one of diameter, mass");
   }
@@ -56,10 +54,10 @@ void SceneBuilder::set_settings(const SimulationSettings& s, const std::string& 
   if (v.qp_backend != "oba" && v.qp_backend != "clp") {
     o.report("qp_backend", "must be one of oba, clp, got \"" + v.qp_backend + "\"");
   }
-  Checks h(*d_, o.pointer("hybrid"));
+  ValueChecks h(*d_, o.pointer("hybrid"));
   h.integer("c_max", v.hybrid_max_collisions, 0, 1000000);
   h.number("v_min", v.hybrid_min_velocity, Range::kNonNegative);
-  Checks z(*d_, o.pointer("sleep"));
+  ValueChecks z(*d_, o.pointer("sleep"));
   z.number("linear_speed", v.sleep.linear_speed, Range::kNonNegative);
   z.number("angular_speed", v.sleep.angular_speed, Range::kNonNegative);
   z.integer("frames", v.sleep.frames, 1, 1000000);
@@ -68,7 +66,7 @@ void SceneBuilder::set_settings(const SimulationSettings& s, const std::string& 
 }
 
 MaterialId SceneBuilder::add_material(const Material& m, const std::string& pointer) {
-  Checks c(*d_, pointer);
+  ValueChecks c(*d_, pointer);
   c.number("friction", m.friction, Range::kNonNegative);
   c.number("restitution", m.restitution, Range::kUnit);
   c.number("density", m.density, Range::kPositive);
@@ -86,14 +84,14 @@ ShapeId SceneBuilder::add_shape(const ShapeDef& def, const std::string& pointer,
 }
 
 PathId SceneBuilder::add_path(const PathDef& given, const std::string& pointer) {
-  Checks c(*d_, pointer);
+  ValueChecks c(*d_, pointer);
   PathDef def = given;
   bool ok = c.report(def.keys.empty() ? "keyframes" : "", def.keys.empty() ? "a path needs at least one keyframe" : "");
   if (def.interpolation != Interpolation::kLinear && def.interpolation != Interpolation::kCatmullRom) {
     ok = c.report("interpolation", "must be one of linear, catmull-rom");
   }
   for (size_t i = 0; i < def.keys.size(); ++i) {
-    Checks k(*d_, child_pointer(c.pointer("keyframes"), i));
+    ValueChecks k(*d_, child_pointer(c.pointer("keyframes"), i));
     Keyframe& key = def.keys[i];
     if (k.number("time", key.time, Range::kAny) && i > 0 && !(key.time > def.keys[i - 1].time)) {
       k.report("time", "keyframe times must increase: got " + format_number(key.time) + " after " +
@@ -108,7 +106,7 @@ PathId SceneBuilder::add_path(const PathDef& given, const std::string& pointer) 
 }
 
 bool SceneBuilder::accept_body(BodyDef& def, const std::string& pointer) {
-  Checks c(*d_, pointer);
+  ValueChecks c(*d_, pointer);
   if (world_.bodies.size() >= static_cast<size_t>(kMaxSceneBodies)) {
     return c.report("", "the scene would have more than " + std::to_string(kMaxSceneBodies) + " bodies");
   }
@@ -205,7 +203,7 @@ BodyId SceneBuilder::add_body(const BodyDef& given, const std::string& pointer) 
 }
 
 JointId SceneBuilder::add_joint(const JointDef& def, const std::string& pointer) {
-  Checks c(*d_, pointer);
+  ValueChecks c(*d_, pointer);
   const size_t n = world_.bodies.size();
   if (!in_list(def.a, n)) c.report("bodies", "its first body names no body of the scene");
   if (def.b.valid() && !in_list(def.b, n)) c.report("bodies", "its second body names no body of the scene");
@@ -236,7 +234,7 @@ JointId SceneBuilder::add_joint(const JointDef& def, const std::string& pointer)
 }
 
 void SceneBuilder::add_blast(const BlastEvent& e, const std::string& pointer) {
-  Checks c(*d_, pointer);
+  ValueChecks c(*d_, pointer);
   c.integer("frame", e.frame, 0, INT_MAX);
   c.vec3("center", e.center, Range::kCoordinate);
   c.number("radius", e.radius, Range::kPositive);
