@@ -1,5 +1,8 @@
 #include "oba/api/scene.h"
 
+#include <optional>
+#include <utility>
+
 #include "oba/api/scene_impl.h"
 
 namespace oba {
@@ -18,6 +21,16 @@ Scene Scene::Impl::from_loaded(LoadedScene loaded, const std::filesystem::path& 
   impl.warnings = std::move(loaded.warnings);
   impl.builder = scene::SceneBuilder(impl.diagnostics, base_dir, std::move(loaded.world));
   return scene;
+}
+
+Result<World> Scene::Impl::world_to_run() const {
+  scene::Diagnostics d(builder.world().name);
+  scene::SceneBuilder checked_builder = builder;
+  checked_builder.report_to(d);
+  if (checked_builder.world().bodies.empty()) d.error("/bodies", "a scene needs at least one body");
+  std::optional<World> world = checked_builder.finish();
+  if (!world) return d.to_error();
+  return std::move(*world);
 }
 
 Scene::Impl::Impl(std::filesystem::path dir) : base_dir(std::move(dir)), builder(diagnostics, base_dir) {

@@ -26,6 +26,12 @@ struct Scene::Impl {
   // package, which reads the file itself to keep its text).
   static Scene from_loaded(LoadedScene loaded, const std::filesystem::path& base_dir);
 
+  // The world a run of the scene starts from: refused when the scene has no
+  // body, or when two bodies overlap at the start (SceneBuilder::finish).
+  // Simulation::create runs it; so does `oba bench`, which steps a frame
+  // loop of its own.
+  Result<World> world_to_run() const;
+
   // Runs one add of the builder with diagnostics of its own: its problems
   // as the error (the builder leaves the world as it was), or its id and its
   // warnings kept.

@@ -31,14 +31,9 @@ Simulation::Simulation(Simulation&& other) noexcept = default;
 Simulation& Simulation::operator=(Simulation&& other) noexcept = default;
 
 Result<Simulation> Simulation::create(const Scene& scene) {
-  const Scene::Impl& s = Scene::Impl::of(scene);
-  scene::Diagnostics d(s.builder.world().name);
-  scene::SceneBuilder builder = s.builder;
-  builder.report_to(d);
-  if (builder.world().bodies.empty()) d.error("/bodies", "a scene needs at least one body");
-  std::optional<World> world = builder.finish();
-  if (!world) return d.to_error();
-  return Simulation(std::make_unique<Impl>(std::move(*world)));
+  Result<World> world = Scene::Impl::of(scene).world_to_run();
+  if (!world) return world.failure();
+  return Simulation(std::make_unique<Impl>(std::move(world).value()));
 }
 
 Status Simulation::record(const std::filesystem::path& dir, bool contacts) {
