@@ -17,10 +17,11 @@ bool parse_exact(const std::string& text, T& value) {
 
 }  // namespace
 
-CLI::Validator whole_number(int min, int max) {
-  const std::string wanted = max == INT_MAX
+CLI::Validator whole_number(int min, int max, const std::string& why) {
+  const std::string bounds = max == INT_MAX
                                  ? "a whole number, " + std::to_string(min) + " or more"
                                  : "a whole number from " + std::to_string(min) + " to " + std::to_string(max);
+  const std::string wanted = why.empty() ? bounds : bounds + " (" + why + ")";
   const std::string description =
       min == 0 && max == INT_MAX ? "NONNEGATIVE" : "in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   return CLI::Validator(

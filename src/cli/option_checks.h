@@ -5,13 +5,16 @@
 #pragma once
 
 #include <climits>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 namespace oba::cli {
 
 // An integer in [min, max], written as one ("5", not "5.0" nor "5e0").
-CLI::Validator whole_number(int min = 0, int max = INT_MAX);
+// `why`, when given, is said beside the bounds: "expected a whole number
+// from 1 to 99995 (<why>); got '0'".
+CLI::Validator whole_number(int min = 0, int max = INT_MAX, const std::string& why = "");
 // A finite number, 0 or more.
 CLI::Validator non_negative_number();
 
