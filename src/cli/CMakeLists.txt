@@ -1,3 +1,8 @@
+# The scenes the command generates (pile_scene.h: `oba bench pile --cubes N`),
+# a library of their own so that tests/cli builds the same ones.
+add_library(oba_generated_scenes STATIC pile_scene.cpp)
+target_link_libraries(oba_generated_scenes PUBLIC oba_api PRIVATE oba_options nlohmann_json::nlohmann_json)
+
 # The oba executable: one file per sub-command.
 add_executable(oba
   main.cpp

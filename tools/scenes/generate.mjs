@@ -318,6 +318,9 @@ function efficiency() {
 // issue #18 (docs/results.md). A 10 x 10 x 10 block, every second layer
 // shifted by 0.1 m and each cube tilted a little so that the layers do not
 // land as columns, falls into a box 7.2 m wide with walls 4 m tall.
+// src/cli/pile_scene.cpp makes the same recipe at any number of cubes
+// (`oba bench pile --cubes N`): tests/cli/pile_scene_test.cpp checks that
+// at 1000 it writes this scene's file byte for byte, so change both.
 function pile1000() {
   const shapes = [
     { name: "cube", type: "box", half_extents: [0.25, 0.25, 0.25] },
