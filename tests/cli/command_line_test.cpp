@@ -6,7 +6,6 @@
 // (docs/cli.md) and what it prints.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cctype>
 #include <chrono>
@@ -33,15 +32,7 @@ using oba_cli_test::run_oba;
 using oba_cli_test::slurp;
 using Output = oba_cli_test::CommandOutput;
 
-const fs::path kScratch = fs::path(::testing::TempDir()) / ("oba_command_line_" + std::to_string(getpid()));
-
-// Makes the scratch folder before the tests and removes it after them.
-class Scratch : public ::testing::Environment {
- public:
-  void SetUp() override { fs::create_directories(kScratch); }
-  void TearDown() override { fs::remove_all(kScratch); }
-};
-const ::testing::Environment* const kScratchEnvironment = ::testing::AddGlobalTestEnvironment(new Scratch);
+const fs::path kScratch = oba_cli_test::scratch_folder("oba_command_line");
 
 Output oba(const std::string& args) { return run_oba(args, kScratch); }
 
