@@ -19,7 +19,7 @@ add_executable(oba
   contacts_command.cpp
   qp_command.cpp
   view_command.cpp)
-target_link_libraries(oba PRIVATE oba_options oba_api oba_sim oba_scene oba_io oba_collision oba_qp nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(oba PRIVATE oba_options oba_generated_scenes oba_api oba_sim oba_scene oba_io oba_collision oba_qp nlohmann_json::nlohmann_json CLI11::CLI11)
 # What oba needs at run time, the viewer that `oba view` and `oba render`
 # serve and the bundled scenes of `oba bench`, it finds in PREFIX/share/oba
 # when installed, else in the source tree (data_dir.h).

@@ -11,6 +11,10 @@
 // COUNT at a time every EVERY frames ("200 cubes in packages of nine at every
 // ten frames"), and --qp-log FILE records every QP the stages solve
 // (sim/qp_log.h) as CSV.
+//
+// `pile` is no file: it is the pile-1000 recipe at --cubes N cubes
+// (pile_scene.h), its row named pile-N, so that a pile's cost can be
+// measured against its size; --write-scene also writes it as a scene file.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -18,6 +22,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,10 +30,13 @@
 #include "commands.h"
 #include "data_dir.h"
 #include "interrupt.h"
+#include "oba/api/scene_impl.h"
+#include "oba/io/atomic_file.h"
 #include "oba/sim/qp_log.h"
 #include "oba/sim/frame_loop.h"
 #include "oba/util/result.h"
 #include "option_checks.h"
+#include "pile_scene.h"
 #include "progress.h"
 #include "scene_file.h"
 
@@ -117,14 +125,41 @@ struct BenchOptions {
   bool all = false;  // the eight scenes of Table 2
   std::optional<int> c_max;  // overrides the scenes' solver.hybrid.c_max
   std::optional<int> threads;  // overrides the scenes' solver.threads
+  std::optional<int> cubes;    // of the generated scene `pile`
+  std::string write_scene;     // where to write it as a scene file, if anywhere
   bool quiet = false;
 };
+
+// The name of the generated scene (pile_scene.h).
+constexpr const char* kPile = "pile";
 
 // A bare name ("stack") is a bundled scene; anything else is a path.
 std::filesystem::path scene_path(const std::string& s) {
   if (s.find('/') == std::string::npos && s.find('.') == std::string::npos)
     return data_dir("scenes") / (s + ".json");
   return s;
+}
+
+// A scene's world, and where it came from for the line said before its run.
+struct BenchWorld {
+  World world;
+  std::string source;
+};
+
+// The generated pile, a bundled scene or a scene file.
+Result<BenchWorld> bench_world(const std::string& scene, const BenchOptions& opt) {
+  if (scene == kPile) {
+    Result<oba::Scene> pile = pile_scene(*opt.cubes);
+    if (!pile.ok()) return pile.failure();
+    Result<World> world = oba::Scene::Impl::of(pile.value()).world_to_run();
+    if (!world.ok()) return world.failure();
+    return BenchWorld{std::move(world).value(),
+                      "generated: pile-1000's recipe at " + std::to_string(*opt.cubes) + " cubes"};
+  }
+  const std::filesystem::path path = scene_path(scene);
+  Result<World> loaded = load_command_world(path.string());
+  if (!loaded.ok()) return loaded.failure();
+  return BenchWorld{std::move(loaded).value(), path.string()};
 }
 
 // Packages of dynamic bodies held back from the world, in scene order.
@@ -196,10 +231,9 @@ void flush_qp_log(std::FILE* f, QpLog& log) {
 Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   const int frames_override = opt.frames;
   const bool quiet = opt.quiet;
-  const std::filesystem::path path = scene_path(scene);
-  Result<World> loaded = load_command_world(path.string());
+  Result<BenchWorld> loaded = bench_world(scene, opt);
   if (!loaded.ok()) return Error{loaded.error()};
-  World world = std::move(loaded).value();
+  World world = std::move(loaded.value().world);
   if (opt.c_max) world.settings.solver.hybrid_max_collisions = *opt.c_max;
   if (opt.threads) world.settings.solver.threads = *opt.threads;
   Release release;
@@ -219,7 +253,7 @@ Result<Measured> measure(const std::string& scene, const BenchOptions& opt) {
   const int frames = frames_override >= 0 ? frames_override : world.settings.frames;
   if (!quiet) {
     const std::optional<double> estimate = estimated_seconds(m.scene, frames);
-    std::fprintf(stderr, "oba bench: %s (%s), %d frames%s\n", m.scene.c_str(), path.c_str(), frames,
+    std::fprintf(stderr, "oba bench: %s (%s), %d frames%s\n", m.scene.c_str(), loaded.value().source.c_str(), frames,
                  estimate ? (", about " + duration_text(*estimate)).c_str() : "");
   }
   FrameLoop sim(world);
@@ -347,9 +381,30 @@ int bench(const BenchOptions& opt) {
     for (const PaperRow& r : kTable2) names += std::string(r.scene) + ", ";
     std::fprintf(stderr,
                  "oba bench: which scenes? Give names of bundled scenes (%sefficiency, pile-1000) or scene files,\n"
+                 "or pile --cubes N for pile-1000's recipe at N cubes,\n"
                  "or --all for the eight scenes of Table 2 (about %s on a 2-core machine, docs/results.md)\n",
                  names.c_str(), duration_text(all_seconds).c_str());
     return kExitUsage;
+  }
+  // --cubes sizes the generated pile, which has no size without it.
+  for (const std::string& s : scenes) {
+    if (s == kPile && !opt.cubes) {
+      std::fprintf(stderr, "oba bench: pile is generated: give its number of cubes, --cubes N\n");
+      return kExitUsage;
+    }
+    if (s != kPile && opt.cubes) {
+      std::fprintf(stderr, "oba bench: --cubes sizes the generated scene pile, not %s\n", s.c_str());
+      return kExitUsage;
+    }
+  }
+  if (!opt.write_scene.empty()) {
+    const std::string text = pile_scene_file(*opt.cubes);
+    if (Result<size_t> r = write_file_atomically(opt.write_scene, std::as_bytes(std::span(text.data(), text.size())));
+        !r.ok()) {
+      std::fprintf(stderr, "oba bench: --write-scene %s: %s\n", opt.write_scene.c_str(), r.error().c_str());
+      return kExitFailure;
+    }
+    if (!opt.quiet) std::fprintf(stderr, "oba bench: wrote pile-%d to %s\n", *opt.cubes, opt.write_scene.c_str());
   }
   if (opt.all && !opt.quiet) {
     std::fprintf(stderr,
@@ -391,9 +446,20 @@ int bench(const BenchOptions& opt) {
 void add_bench_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Run scenes and print the paper's Table 2 columns beside its figures");
-  CLI::Option* scenes = cmd->add_option("scenes", opt->scenes, "Scene files, or names of bundled scenes (stack, ...)");
-  cmd->add_flag("--all", opt->all, "The eight scenes of Table 2 at full length (hours: the estimate is printed first)")
-      ->excludes(scenes);
+  CLI::Option* scenes = cmd->add_option(
+      "scenes", opt->scenes, "Scene files, or names of bundled scenes (stack, ...), or pile (generated: --cubes)");
+  CLI::Option* all = cmd->add_flag("--all", opt->all,
+                                   "The eight scenes of Table 2 at full length (hours: the estimate is printed first)")
+                         ->excludes(scenes);
+  CLI::Option* cubes =
+      cmd->add_option("--cubes", opt->cubes, "The scene pile: pile-1000's recipe at N cubes, its row named pile-N")
+          ->check(whole_number(1, kMaxPileCubes,
+                               "a scene holds at most " + std::to_string(kMaxSceneBodies) + " bodies, the box's " +
+                                   std::to_string(kPileBoxBodies) + " among them"))
+          ->excludes(all);
+  cmd->add_option("--write-scene", opt->write_scene,
+                  "Also write the pile as this scene file, which oba run takes (with --frames 0, nothing is run)")
+      ->needs(cubes);
   cmd->add_option("--frames", opt->frames, "Frames per scene (default: each scene's)")
       ->check(whole_number());
   cmd->add_option("--out", opt->out, "Folder for bench.md and bench.csv (default: out/bench)");

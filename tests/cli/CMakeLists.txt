@@ -3,7 +3,7 @@
 # it generates (src/cli/pile_scene.h).
 oba_add_test(cli_tests
   SOURCES resume_test.cpp command_line_test.cpp scene_warnings_test.cpp first_scene_test.cpp state_hash_test.cpp
-          version_test.cpp pile_scene_test.cpp
+          version_test.cpp pile_scene_test.cpp bench_pile_test.cpp
   LIBS oba_generated_scenes oba_io oba_api nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE OBA_EXE="$<TARGET_FILE:oba>" OBA_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_tests oba)
