@@ -155,7 +155,7 @@ def test_state_hash_is_the_stats_column_and_the_commands():
     sim = oba.Simulation(stack())
     start = sim.state_hash()
     stats = sim.step(30)
-    assert sim.state_hash() == int(stats["state_hash"]) == 4544477104904000 != start
+    assert sim.state_hash() == int(stats["state_hash"]) == 4374629192576939 != start
     assert sim.state_hash() == int(sim.stats_history["state_hash"][-1])
     sim.reset()
     assert sim.state_hash() == start

@@ -29,7 +29,7 @@ struct SceneHash {
 
 // The Stack's cubes land on each other from frame 10 on (contacts, impulses,
 // rollbacks); the Pendulum's joints take the joint correction's QP.
-constexpr SceneHash kHashes[] = {{"stack", 30, 4544477104904000ULL}, {"pendulum", 60, 3717844600673689ULL}};
+constexpr SceneHash kHashes[] = {{"stack", 30, 4374629192576939ULL}, {"pendulum", 60, 3717844600673689ULL}};
 
 class SceneHashes : public ::testing::TestWithParam<SceneHash> {};
 

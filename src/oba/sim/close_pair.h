@@ -23,6 +23,13 @@ struct ClosePair {
   // hard the targets press the two parts together, in objective units per
   // metre. It weights the pair's curvature term (PositionQp).
   double load = 0.0;
+  // How far the pair's plane tilted in the loop's last step, |(δx, δy)| in
+  // rad: with the bodies' last motions it sets the tilt margin of the pair's
+  // rows in the next QP (PositionQp), once the pair has `overlapped`.
+  double tilt = 0.0;
+  // The pair overlapped beyond the tolerance at an iterate of this frame's
+  // loop: from then on its rows keep the tilt margin.
+  bool overlapped = false;
 
   // Adds a critical vertex unless C has it already; returns whether it was new.
   static bool add_critical(std::vector<int>& set, int vertex) {

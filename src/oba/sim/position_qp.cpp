@@ -54,10 +54,9 @@ Vec3 critical_vertex_point(const World& world, int body, int part, int vertex, c
 }
 
 void PositionQp::build(const World& world, const PositionTargets& targets, std::span<const ClosePair> pairs,
-                       std::span<const Joint> joints, std::span<const double> last_turns, bool elastic,
-                       qp::Problem& out) {
+                       std::span<const Joint> joints, const LastStep& last, bool elastic, qp::Problem& out) {
   builder_.clear();
-  last_turns_ = last_turns;
+  last_ = last;
   vertex_rows_ = 0;
   const SolverSettings& s = world.settings.solver;
   const double bound = s.rotation_bound;
@@ -184,7 +183,7 @@ void PositionQp::build(const World& world, const PositionTargets& targets, std::
   }
   add_curvature(world, pairs);
   builder_.build(out);
-  last_turns_ = {};
+  last_ = {};
 }
 
 void PositionQp::read_loads(Eigen::Ref<const Eigen::VectorXd> y, std::span<ClosePair> pairs) const {
@@ -292,12 +291,31 @@ void PositionQp::add_vertex_row(const World& world, const ClosePair& pair, int p
   // the turns shrink as the loop converges, and the margins with them, so
   // the loop's fixed point (no step, no margin) is unchanged. A body
   // without Δr has not turned: its rows keep no margin.
+  //
+  // The plane's tilt has a second-order error of its own. The rows are
+  // linear in δ = (δx, δy) and in the vertex's motion Δq; the true condition
+  // on the tilted plane n + δx nx + δy ny, turning about a point that moves
+  // by Δo, also has the product δ·(t·(Δq − Δo)), t the tangents, which the
+  // rows drop. Any Δo is allowed (d̃ is free), and with Δo the mean of the
+  // two bodies' translations the product is at most |δ| (½ |P(Δx_a − Δx_b)|
+  // + θ|u|): the tilt times how far the two bodies slide past each other
+  // (P = I − n nᵀ) and the vertex turns. In a pile landing, the QPs tilt
+  // planes by up to the rotation bound, and pile-1000's frame 14 alternated
+  // between two iterates each overlapping by 1.8 mm until the cap
+  // (docs/position-update.md). The rows of a pair that has overlapped at an
+  // iterate keep that margin of the last step too; it shrinks with the
+  // steps as the turn margin does. Other pairs keep none: kept on every
+  // pair, the margin left Cubejam's cubes awake for longer (13.0 bodies
+  // awake a frame against 9.2) and its frames 1.8 times slower.
   const int vr = layout_.turn_var[static_cast<size_t>(body)];
   const Vec3 u = q - world.bodies[static_cast<size_t>(body)].x;
-  double margin = 0.0;
-  if (vr >= 0 && !last_turns_.empty()) {
-    const double turn = last_turns_[static_cast<size_t>(body)];
-    margin = 0.5 * turn * turn * u.norm();
+  const double turn = vr >= 0 && !last_.turns.empty() ? last_.turns[static_cast<size_t>(body)] : 0.0;
+  double margin = 0.5 * turn * turn * u.norm();
+  if (pair.overlapped && pair.tilt > 0.0 && !last_.shifts.empty()) {
+    const Vec3 slide = last_.shifts[static_cast<size_t>(pair.parts.body_a)] -
+                       last_.shifts[static_cast<size_t>(pair.parts.body_b)];
+    const Vec3 across = slide - plane.n.dot(slide) * plane.n;
+    margin += pair.tilt * (0.5 * across.norm() + turn * u.norm());
   }
   const double rhs = -plane.n.dot(qt);
   const int row =

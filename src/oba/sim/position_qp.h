@@ -41,15 +41,22 @@ struct PositionTargets {
   std::vector<Pose> pose;  // per body: where free flight (or RD) would take it
 };
 
+// The loop's last step, per body, whose second-order errors the next QP's
+// rows keep margins for (position_qp.cpp, add_vertex_row), with each pair's
+// ClosePair::tilt. Empty, or zeros, before a run's first QP.
+struct LastStep {
+  std::span<const double> turns;  // the angle each body turned by, rad
+  std::span<const Vec3> shifts;   // each body's translation, m
+};
+
 class PositionQp {
  public:
   // Builds the QP at the bodies' current poses in `world`, with the rows of
-  // `joints` (the world's, or an island's: sim/islands.h). `last_turns`
-  // holds, per body, the angle it turned by in the loop's last step (empty,
-  // or zeros, before the first): each vertex row keeps the margin that
-  // turn's second-order motion of the vertex would need (position_qp.cpp).
+  // `joints` (the world's, or an island's: sim/islands.h). Each vertex row
+  // keeps the margins that the `last` step's turn of its body and tilt of
+  // its pair's plane would need (position_qp.cpp).
   void build(const World& world, const PositionTargets& targets, std::span<const ClosePair> pairs,
-             std::span<const Joint> joints, std::span<const double> last_turns, bool elastic, qp::Problem& out);
+             std::span<const Joint> joints, const LastStep& last, bool elastic, qp::Problem& out);
 
   // Variable index of Δx of body b, or -1 if it has none: static, animated,
   // or constrained by nothing.
@@ -91,7 +98,7 @@ class PositionQp {
   qp::ProblemBuilder builder_;
   Layout layout_;
   std::vector<double> press_;  // per body, Σ load/D of its curved pairs
-  std::span<const double> last_turns_;  // build's, while it runs
+  LastStep last_;  // build's, while it runs
   int vertex_rows_ = 0;
 };
 

@@ -20,9 +20,10 @@ constexpr double kObjectiveFloor = 1e-14;
 // keeps its far end within n/10 of that tolerance of where it should be.
 constexpr double kJointTolerance = 0.1;
 
-// A turn below this (rad) gives margins under 1e-12 of a body's size, too
-// small to make a QP infeasible: an infeasible QP goes straight to the
-// rollback (drop_margins).
+// A turn or a plane's tilt below this (rad) gives margins under 1e-12 of a
+// body's size (the tilt's times the step, which the rotation bound keeps
+// below a body's size), too small to make a QP infeasible: an infeasible QP
+// goes straight to the rollback (drop_margins).
 constexpr double kNegligibleTurn = 1e-6;
 
 // The relative duality gap a stalled position QP may keep (stage_qp.h).
@@ -106,7 +107,10 @@ struct PositionUpdate::Loop {
   std::vector<Pose> best;
   double best_excess = std::numeric_limits<double>::infinity(), best_objective = 0.0;
   double excess = 0.0;      // the deepest overlap beyond the tolerance at the current iterate
-  std::vector<double> last_turns;  // per body: the angle of its last step (PositionQp::build)
+  // Per body, the angle it turned by and its translation in the last step
+  // (PositionQp::build's LastStep).
+  std::vector<double> last_turns;
+  std::vector<Vec3> last_shifts;
   qp::Result result;        // the present QP's, swapped with last_result on a step
   qp::Result last_result;   // the last successful QP and its layout, for polish_guess
   PositionQp::Layout last_layout;
@@ -118,6 +122,7 @@ struct PositionUpdate::Loop {
     history.clear();
     reach.assign(bodies, BodyReach{});  // zero for the bodies outside the run
     last_turns.assign(bodies, 0.0);
+    last_shifts.assign(bodies, Vec3::Zero());
     last_feasible = true;
     elastic = false;
     objective_before_step = std::numeric_limits<double>::infinity();
@@ -164,6 +169,8 @@ ClosePair& PositionUpdate::add_pair(const collision::PartPair& parts) {
     fresh.nx = Vec3::UnitX();
     fresh.ny = Vec3::UnitY();
     fresh.load = 0.0;
+    fresh.tilt = 0.0;
+    fresh.overlapped = false;
   }
   fresh.parts = parts;
   new_pairs_.push_back(static_cast<int>(pairs_.size()));
@@ -246,7 +253,9 @@ int PositionUpdate::detect(const World& world, const std::vector<BodyReach>& rea
     const double tolerance =
         s.overlap_tolerance * std::min(world.shape_of(world.bodies[static_cast<size_t>(pp.body_a)]).diameter(),
                                        world.shape_of(world.bodies[static_cast<size_t>(pp.body_b)]).diameter());
-    max_excess = std::max(max_excess, -pair.plane.distance - tolerance);
+    const double excess = -pair.plane.distance - tolerance;
+    pair.overlapped = pair.overlapped || excess > 0.0;
+    max_excess = std::max(max_excess, excess);
   }
   // A joint's common point that came apart (linearisation of (26)) counts
   // like an overlap: the loop goes on until it is closed.
@@ -308,7 +317,8 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     }
     if (loop.stats.iterations >= s.max_position_iterations) break;
 
-    qp_builder_.build(world, targets, pairs_, joints_, loop.last_turns, loop.elastic, problem_);
+    qp_builder_.build(world, targets, pairs_, joints_, LastStep{loop.last_turns, loop.last_shifts}, loop.elastic,
+                      problem_);
     if (problem_.num_variables() == 0) {
       // Nothing constrains any body: every one goes to its target.
       apply_step(world, targets, Eigen::VectorXd());
@@ -330,8 +340,9 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
       take_step(world, targets, result, objective_now, loop);
       continue;
     }
-    // The turn margins make rows stricter: they may close a tight jam that
-    // the rows alone leave open. Before an infeasibility pops an iterate,
+    // The margins of the last step's turns and tilts make rows stricter:
+    // they may close a tight jam that the rows alone leave open. Before an
+    // infeasibility pops an iterate,
     // the QP is solved again where it is without them; popping straight
     // away would re-solve the earlier iterate without margins, take the
     // same step and meet the same QP again.
@@ -420,6 +431,14 @@ void PositionUpdate::take_step(World& world, const PositionTargets& targets, qp:
   for (int body : bodies_) {
     const int vr = qp_builder_.turn_variable(body);
     loop.last_turns[static_cast<size_t>(body)] = vr < 0 ? 0.0 : loop.last_result.x.segment<3>(vr).norm();
+    const int v = qp_builder_.body_variable(body);
+    // A body without variables went to its target: no row of this QP held it.
+    loop.last_shifts[static_cast<size_t>(body)] = v < 0 ? Vec3::Zero() : Vec3(loop.last_result.x.segment<3>(v));
+  }
+  const std::vector<int>& pair_var = qp_builder_.layout().pair_var;
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    const Eigen::Index v = pair_var[k];
+    pairs_[k].tilt = std::hypot(loop.last_result.x[v], loop.last_result.x[v + 1]);
   }
   loop.objective_before_step = objective_now;
   loop.last_feasible = true;
@@ -431,19 +450,23 @@ bool PositionUpdate::feasible_point(const qp::Problem& problem, const qp::Result
   return r.primal_relative <= qp::Settings().eps_primal;
 }
 
-bool PositionUpdate::drop_margins(Loop& loop) const {
+bool PositionUpdate::drop_margins(Loop& loop) {
   bool any = false;
   for (int body : bodies_) {
     double& turn = loop.last_turns[static_cast<size_t>(body)];
     any = any || turn > kNegligibleTurn;
     turn = 0.0;
   }
+  for (ClosePair& pair : pairs_) {
+    any = any || pair.tilt > kNegligibleTurn;
+    pair.tilt = 0.0;
+  }
   if (any) loop.last_feasible = false;
   return any;
 }
 
 bool PositionUpdate::roll_back(World& world, Loop& loop) const {
-  // Infeasible: roll back one iterate, keeping S and C (the turn margins
+  // Infeasible: roll back one iterate, keeping S and C (the margins
   // are off: drop_margins came first).
   loop.last_feasible = false;
   if (!loop.history.empty()) {

@@ -162,9 +162,10 @@ class PositionUpdate {
   // may step to it and go on from the fresh geometry it finds there.
   // Otherwise the loop stops at the current iterate, its last feasible one.
   static bool feasible_point(const qp::Problem& problem, const qp::Result& result);
-  // After an infeasible QP built with turn margins: turns them off, to solve
-  // again at the same iterate; false when there were none.
-  bool drop_margins(Loop& loop) const;
+  // After an infeasible QP built with margins (of the last step's turns and
+  // tilts, PositionQp): turns them off, to solve again at the same iterate;
+  // false when there were none.
+  bool drop_margins(Loop& loop);
   // After an infeasible QP: back one iterate, or on to the elastic QP; false when even that failed.
   bool roll_back(World& world, Loop& loop) const;
   // After the loop: the best iterate if it stopped at its cap, and the statistics.
