@@ -291,7 +291,9 @@ TEST(PositionUpdate, JointedChainKeepsItsJointsTogether) {
 // the two bodies' slide past each other (only its part along the plane) and
 // the vertex's turn. Sliding 2 cm with a tilt of 0.05 rad, each row of the
 // pair keeps 0.05 · ½ · 0.02 = 0.5 mm more; the same step along the normal
-// keeps none, nor does a pair that did not tilt or has not overlapped.
+// keeps none, nor does a pair that did not tilt or has not overlapped. When
+// body a also turned by θ, its rows keep ½ θ² |u| + 0.05 θ |u| more besides,
+// and b's rows nothing more.
 TEST(PositionUpdate, PairRowsKeepTheMarginOfTheirPlanesLastTilt) {
   World w = test::empty_world(Vec3::Zero());
   const int a = test::add_box(w, Vec3(0.5, 0.5, 0.5), Vec3(0, 0, 0));
@@ -300,40 +302,58 @@ TEST(PositionUpdate, PairRowsKeepTheMarginOfTheirPlanesLastTilt) {
   update.find_current_contacts(w);
   ASSERT_EQ(update.close_pairs().size(), 1u);
   std::vector<ClosePair> pairs = update.close_pairs();
-  ASSERT_GT(pairs[0].critical_a.size() + pairs[0].critical_b.size(), 0u);
+  ClosePair& pair = pairs[0];
+  ASSERT_EQ(pair.parts.body_a, a);
+  const size_t rows_a = pair.critical_a.size();
+  ASSERT_GT(rows_a, 0u);
+  ASSERT_GT(pair.critical_b.size(), 0u);
   const PositionTargets t = targets_at_current(w);
-  const std::vector<double> turns(w.bodies.size(), 0.0);
+  std::vector<double> turns(w.bodies.size(), 0.0);
 
   // The bounds of the QP's vertex rows after a step `shift_a` of body a with
   // the plane tilted by `tilt`: A's rows bound from above, B's from below.
   auto row_bounds = [&](double tilt, const Vec3& shift_a, bool overlapped = true) {
     std::vector<Vec3> shifts(w.bodies.size(), Vec3::Zero());
     shifts[static_cast<size_t>(a)] = shift_a;
-    pairs[0].tilt = tilt;
-    pairs[0].overlapped = overlapped;
+    pair.tilt = tilt;
+    pair.overlapped = overlapped;
     PositionQp builder;
     qp::Problem p;
     builder.build(w, t, pairs, {}, LastStep{turns, shifts}, false, p);
     std::vector<double> bounds;
-    const size_t rows_a = pairs[0].critical_a.size();
     for (Eigen::Index r = 0; r < p.num_constraints(); ++r)
       bounds.push_back(static_cast<size_t>(r) < rows_a ? p.u[r] : p.l[r]);
-    return std::pair{bounds, rows_a};
+    return bounds;
   };
-  const auto [plain, rows_a] = row_bounds(0.0, Vec3(0.02, 0, 0));
-  const auto [sliding, rows_a2] = row_bounds(0.05, Vec3(0.02, 0, 0));
-  const auto [pressing, rows_a3] = row_bounds(0.05, Vec3(0, 0, 0.02));
-  const auto [apart, rows_a4] = row_bounds(0.05, Vec3(0.02, 0, 0), false);
-  ASSERT_EQ(plain.size(), sliding.size());
+  const Vec3 slide(0.02, 0, 0);
+  const std::vector<double> plain = row_bounds(0.0, slide);
+  const std::vector<double> sliding = row_bounds(0.05, slide);
+  const std::vector<double> pressing = row_bounds(0.05, Vec3(0, 0, 0.02));
+  const std::vector<double> apart = row_bounds(0.05, slide, false);
+  ASSERT_EQ(plain.size(), rows_a + pair.critical_b.size());
   for (size_t r = 0; r < plain.size(); ++r) {
     const double stricter = r < rows_a ? plain[r] - sliding[r] : sliding[r] - plain[r];
     EXPECT_NEAR(stricter, 0.05 * 0.5 * 0.02, 1e-12) << "row " << r;
     EXPECT_NEAR(pressing[r], plain[r], 1e-12) << "row " << r;
     EXPECT_NEAR(apart[r], plain[r], 1e-12) << "row " << r;
   }
-  EXPECT_EQ(rows_a4, rows_a);
-  EXPECT_EQ(rows_a2, rows_a);
-  EXPECT_EQ(rows_a3, rows_a);
+
+  const double theta = 0.01;
+  turns[static_cast<size_t>(a)] = theta;
+  const std::vector<double> turned_untilted = row_bounds(0.0, slide);
+  const std::vector<double> turned = row_bounds(0.05, slide);
+  for (size_t r = 0; r < plain.size(); ++r) {
+    if (r < rows_a) {
+      const double arm =
+          (critical_vertex_point(w, a, 0, pair.critical_a[r], pair.plane.n, true) - w.bodies[static_cast<size_t>(a)].x)
+              .norm();
+      const double turn_margin = 0.5 * theta * theta * arm;
+      EXPECT_NEAR(plain[r] - turned_untilted[r], turn_margin, 1e-12) << "row " << r;
+      EXPECT_NEAR(plain[r] - turned[r], turn_margin + 0.05 * (0.5 * 0.02 + theta * arm), 1e-12) << "row " << r;
+    } else {
+      EXPECT_NEAR(turned[r] - plain[r], 0.05 * 0.5 * 0.02, 1e-12) << "row " << r;
+    }
+  }
 }
 
 // The shortcut of solving a QP from the last QP's active set

@@ -27,8 +27,9 @@ struct ClosePair {
   // rad: with the bodies' last motions it sets the tilt margin of the pair's
   // rows in the next QP (PositionQp), once the pair has `overlapped`.
   double tilt = 0.0;
-  // The pair overlapped beyond the tolerance at an iterate of this frame's
-  // loop: from then on its rows keep the tilt margin.
+  // The pair overlapped beyond the tolerance at an iterate of this run of
+  // the loop (one run per island and frame): from then on its rows keep the
+  // tilt margin.
   bool overlapped = false;
 
   // Adds a critical vertex unless C has it already; returns whether it was new.

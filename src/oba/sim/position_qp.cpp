@@ -299,14 +299,14 @@ void PositionQp::add_vertex_row(const World& world, const ClosePair& pair, int p
   // rows drop. Any Δo is allowed (d̃ is free), and with Δo the mean of the
   // two bodies' translations the product is at most |δ| (½ |P(Δx_a − Δx_b)|
   // + θ|u|): the tilt times how far the two bodies slide past each other
-  // (P = I − n nᵀ) and the vertex turns. In a pile landing, the QPs tilt
-  // planes by up to the rotation bound, and pile-1000's frame 14 alternated
-  // between two iterates each overlapping by 1.8 mm until the cap
-  // (docs/position-update.md). The rows of a pair that has overlapped at an
-  // iterate keep that margin of the last step too; it shrinks with the
-  // steps as the turn margin does. Other pairs keep none: kept on every
-  // pair, the margin left Cubejam's cubes awake for longer (13.0 bodies
-  // awake a frame against 9.2) and its frames 1.8 times slower.
+  // (P = I − n nᵀ) and the vertex turns. In a landing pile the QPs tilt
+  // planes by up to the rotation bound, and that product, not the turn's,
+  // kept iterates overlapping up to the loop's cap (docs/position-update.md,
+  // "Tilt margin"). The rows of a pair that has overlapped at an iterate
+  // keep that margin, with the last step's tilt, slide and turn standing in
+  // for this step's, as for the turn margin; it shrinks with the steps.
+  // Other pairs keep none: kept on every pair, the margin held Cubejam's
+  // sliding cubes awake for longer.
   const int vr = layout_.turn_var[static_cast<size_t>(body)];
   const Vec3 u = q - world.bodies[static_cast<size_t>(body)].x;
   const double turn = vr >= 0 && !last_.turns.empty() ? last_.turns[static_cast<size_t>(body)] : 0.0;

@@ -20,10 +20,11 @@ constexpr double kObjectiveFloor = 1e-14;
 // keeps its far end within n/10 of that tolerance of where it should be.
 constexpr double kJointTolerance = 0.1;
 
-// A turn or a plane's tilt below this (rad) gives margins under 1e-12 of a
-// body's size (the tilt's times the step, which the rotation bound keeps
-// below a body's size), too small to make a QP infeasible: an infeasible QP
-// goes straight to the rollback (drop_margins).
+// A turn or a plane's tilt below this (rad) gives margins too small to make
+// a QP infeasible: a turn's ½ θ² |u| is under 1e-12 of a body's size, a
+// tilt's under 1e-6 of the last step's slide and turn (PositionQp). An
+// infeasible QP with no larger one goes straight to the rollback
+// (drop_margins).
 constexpr double kNegligibleTurn = 1e-6;
 
 // The relative duality gap a stalled position QP may keep (stage_qp.h).
@@ -342,10 +343,10 @@ PositionUpdateStats PositionUpdate::run(World& world, const PositionTargets& tar
     }
     // The margins of the last step's turns and tilts make rows stricter:
     // they may close a tight jam that the rows alone leave open. Before an
-    // infeasibility pops an iterate,
-    // the QP is solved again where it is without them; popping straight
-    // away would re-solve the earlier iterate without margins, take the
-    // same step and meet the same QP again.
+    // infeasibility pops an iterate, the QP is solved again where it is
+    // without them; popping straight away would re-solve the earlier
+    // iterate without margins, take the same step and meet the same QP
+    // again.
     if (drop_margins(loop)) continue;
     if (!roll_back(world, loop)) break;
   }
@@ -432,7 +433,8 @@ void PositionUpdate::take_step(World& world, const PositionTargets& targets, qp:
     const int vr = qp_builder_.turn_variable(body);
     loop.last_turns[static_cast<size_t>(body)] = vr < 0 ? 0.0 : loop.last_result.x.segment<3>(vr).norm();
     const int v = qp_builder_.body_variable(body);
-    // A body without variables went to its target: no row of this QP held it.
+    // A body without variables was in no pair of this QP (it went to its
+    // target): no row of the next one has a margin for its motion.
     loop.last_shifts[static_cast<size_t>(body)] = v < 0 ? Vec3::Zero() : Vec3(loop.last_result.x.segment<3>(v));
   }
   const std::vector<int>& pair_var = qp_builder_.layout().pair_var;
@@ -458,7 +460,7 @@ bool PositionUpdate::drop_margins(Loop& loop) {
     turn = 0.0;
   }
   for (ClosePair& pair : pairs_) {
-    any = any || pair.tilt > kNegligibleTurn;
+    any = any || (pair.overlapped && pair.tilt > kNegligibleTurn);  // only those pairs' rows kept the margin
     pair.tilt = 0.0;
   }
   if (any) loop.last_feasible = false;
