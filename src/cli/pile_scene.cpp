@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "oba/geometry/rotation.h"
 #include "oba/world/body.h"
 #include "oba/world/definitions.h"
 #include "oba/world/material.h"
@@ -184,11 +184,8 @@ Result<oba::Scene> pile_scene(int cubes) {
     BodyDef def{
         .name = b.name, .kind = b.kind, .shape = shapes[static_cast<size_t>(b.shape)], .material = wood.value()};
     def.pose.position = b.position;
-    // The scene loader's reading of {"axis": ..., "degrees": ...}, to the bit.
-    if (b.tilt) {
-      def.pose.orientation =
-          Quat(Eigen::AngleAxisd(b.tilt->degrees * std::numbers::pi / 180.0, b.tilt->axis / b.tilt->axis.stableNorm()));
-    }
+    // As the scene loader reads {"axis": ..., "degrees": ...}.
+    if (b.tilt) def.pose.orientation = quat_from_axis_angle(b.tilt->axis, radians_from_degrees(b.tilt->degrees));
     def.color = b.color;
     if (const Result<BodyId> id = scene.add_body(def); !id) return id.failure();
   }

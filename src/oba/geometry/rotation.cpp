@@ -12,6 +12,10 @@ Quat quat_from_rotation_vector(const Vec3& r) {
   return Quat(std::cos(half), s * r.x(), s * r.y(), s * r.z());
 }
 
+Quat quat_from_axis_angle(const Vec3& axis, double radians) {
+  return Quat(Eigen::AngleAxisd(radians, axis / axis.stableNorm()));
+}
+
 Vec3 rotation_vector_from_quat(const Quat& q_in) {
   Quat q = q_in.normalized();
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // take the shorter way round

@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <sstream>
+
+#include "oba/geometry/rotation.h"
 
 namespace oba::scene {
 namespace {
@@ -158,8 +159,7 @@ std::optional<Quat> read_orientation(const Json& value, std::string_view pointer
       d.error(r.pointer("axis"), "a rotation axis must not be zero");
       return std::nullopt;
     }
-    const double radians_angle = degrees ? *angle * std::numbers::pi / 180.0 : *angle;
-    return Quat(Eigen::AngleAxisd(radians_angle, *axis / norm));
+    return quat_from_axis_angle(*axis, degrees ? radians_from_degrees(*angle) : *angle);
   }
   d.error(pointer,
           "must be a quaternion [w, x, y, z] or an axis and angle {\"axis\": [x, y, z], \"degrees\": a}, got " +
